@@ -187,3 +187,77 @@ def winch_tension(
     """
     P1 = np.asarray(vertical, dtype=float)
     return np.hypot(breakout_force(tangential, turn_weight, slope_rad), P1)
+
+
+#: The log models of :func:`log_forces`, by code (0, 1, 2).
+LOG_MODELS = ("arch", "ground", "full")
+
+
+def arch_geometry_valid(
+    hitch_height_in: ArrayLike, log_length_ft: ArrayLike, *, wheeled: bool = True
+) -> npt.NDArray[np.bool_]:
+    """True where the arch log model is defined: ``x > 0`` and ``|H| < x`` (model-notes A-9).
+
+    The one feasibility rule of the arch model, used by the scenario schema (to refuse a
+    file) and by the analyses (to refuse array inputs). H is :func:`hook_height` with the
+    machine family's offset and x is :func:`arch_span`, exactly as
+    :func:`arch_log_forces` computes them, so a geometry that passes here never gives NaN
+    forces there.
+
+    hitch_height_in : Yp, lead point height [in]; log_length_ft : l3 [ft];
+    wheeled : the wheeled offset (1 ft) and ``x = 1 → 1.1`` rule, else the crawler's (1.4 ft)
+
+    >>> bool(arch_geometry_valid(60, 40)), bool(arch_geometry_valid(120, 4))
+    (True, False)
+    """
+    H = hook_height(hitch_height_in, HOOK_OFFSET_FT["wheeled" if wheeled else "tracked"])
+    x = arch_span(log_length_ft, wheeled=wheeled)
+    return np.asarray((x > 0) & (np.abs(H) < x))
+
+
+def log_forces(
+    log_model: ArrayLike,
+    turn_weight: ArrayLike,
+    log_length: ArrayLike,
+    hitch_height_in: ArrayLike,
+    slope_rad: ArrayLike,
+    skid_resistance: ArrayLike,
+    butt_first: ArrayLike = True,
+    *,
+    wheeled: bool = True,
+) -> LogForces:
+    """The log forces of the model each element names (``LOG_MODELS``), for every machine.
+
+    log_model : 0 arch (:func:`arch_log_forces`), 1 ground skidding
+    (:func:`ground_skidding_log_forces`), 2 fully suspended (:func:`suspended_log_forces`);
+    an empty turn (``turn_weight == 0``) of a dragged load gives ``q = P1 = P2 = 0``
+    (model-notes B-32) whatever the geometry. Other arguments as those functions take
+    them (turn_weight [lb], log_length [ft], hitch_height_in [in], slope_rad [rad]).
+
+    >>> f = log_forces([0, 1, 2, 0], [8000, 10000, 24000, 0], 40, 60, 0.0, 0.6)
+    >>> [round(float(v), 1) for v in f.tangential]
+    [1922.4, 7200.0, 0.0, 0.0]
+    """
+    model = np.asarray(log_model)
+    Wt = np.asarray(turn_weight, dtype=float)
+    T = np.asarray(slope_rad, dtype=float)
+    offset = HOOK_OFFSET_FT["wheeled" if wheeled else "tracked"]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        arch = arch_log_forces(
+            Wt,
+            log_length,
+            hook_height(hitch_height_in, offset),
+            T,
+            skid_resistance,
+            butt_first,
+            wheeled=wheeled,
+        )
+    ground = ground_skidding_log_forces(Wt, T)
+    full = suspended_log_forces(Wt, T)
+    empty = Wt == 0
+    cases = [model == 2, empty, model == 0]
+    return LogForces(
+        np.select(cases, [np.nan, 0.0, arch.normal], ground.normal),
+        np.select(cases, [full.vertical, 0.0, arch.vertical], ground.vertical),
+        np.select(cases, [full.tangential, 0.0, arch.tangential], ground.tangential),
+    )
