@@ -58,8 +58,8 @@ def test_user_guide_explains_every_diagnostic_code() -> None:
     from skidpc.analysis import tracked, wheeled
 
     codes = (
-        set(wheeled.CHECKS)
-        | set(tracked.CHECKS)
+        {c.code for c in wheeled.CHECKS}
+        | {c.code for c in tracked.CHECKS}
         | {"rut_exceeds_clearance", "rut_cone_index_out_of_range", "rut_slash_out_of_range"}
     )
     text = (ROOT / "docs" / "diagnostics.md").read_text()

@@ -751,7 +751,7 @@ def test_property_run_terminates_and_is_physical(raw: dict[str, Any]) -> None:
         assert len(res.segments) == len(sc.segment) and res.summary is not None
     else:
         err = res.error
-        assert err is not None and err.code in tr.CHECKS
+        assert err is not None and err.code in {c.code for c in tr.CHECKS}
         assert err.segment == len(res.segments) + 1
     assert not any(d.code == "reaction_search_failed" for d in res.diagnostics)
 

@@ -9,17 +9,46 @@ from __future__ import annotations
 
 import json
 import math
-from typing import Any, Literal
+from typing import Any, Literal, NamedTuple
 
-from pydantic import BaseModel, ConfigDict
+from pydantic import BaseModel, ConfigDict, PrivateAttr
 
-from .units import UnitSystem, output_factor
+from .units import INPUT_UNITS, OUTPUT_UNITS, UnitSystem, input_from_us, label, output_factor
 
 Severity = Literal["error", "warning", "info"]
 
 
+class Measure(NamedTuple):
+    """A value quoted in a message: US value, its quantity kind and its format per system.
+
+    ``kind`` is a result kind of :data:`skidpc.units.OUTPUT_UNITS` (or an input kind such
+    as ``slash``), None for a pure number; ``us``/``si`` are format specs (``".2f"``).
+    """
+
+    value: float
+    kind: str | None = None
+    us: str = "g"
+    si: str = "g"
+
+    def quote(self, system: UnitSystem) -> str:
+        """``"12.30 in"`` in ``system``."""
+        fmt = self.us if system == "us" else self.si
+        if self.kind is None:
+            return format(self.value, fmt)
+        if self.kind in OUTPUT_UNITS:
+            shown = self.value * output_factor(self.kind, system)
+        else:
+            shown = input_from_us(self.value, self.kind, system) if self.kind in INPUT_UNITS else 0
+        return f"{format(shown, fmt)} {label(self.kind, system)}"
+
+
 class Diagnostic(BaseModel):
-    """A physical failure or a warning, as SkidPC 2000's message boxes."""
+    """A physical failure or a warning, as SkidPC 2000's message boxes.
+
+    Built by the analysis in US units with :meth:`worded`: the message template and the
+    values it quotes are kept, so :meth:`in_units` words the message in the user's units
+    at the output (the analysis itself never formats for a unit system).
+    """
 
     model_config = ConfigDict(frozen=True)
 
@@ -28,6 +57,43 @@ class Diagnostic(BaseModel):
     segment: int | None  # 1-based; None for the whole run
     message: str
     suggestion: str | None = None
+    _template: str | None = PrivateAttr(None)
+    _values: dict[str, Measure | str | int] = PrivateAttr(default_factory=dict)
+
+    @classmethod
+    def worded(
+        cls,
+        severity: Severity,
+        code: str,
+        segment: int | None,
+        template: str,
+        suggestion: str | None = None,
+        **values: Measure | str | int,
+    ) -> Diagnostic:
+        """A diagnostic whose message is ``template`` formatted with ``values`` (US units)."""
+        d = cls(
+            severity=severity,
+            code=code,
+            segment=segment,
+            message=_word(template, values, "us"),
+            suggestion=suggestion,
+        )
+        d._template, d._values = template, dict(values)
+        return d
+
+    def in_units(self, system: UnitSystem) -> Diagnostic:
+        """The same diagnostic with its message quoting values in ``system``."""
+        if self._template is None:
+            return self
+        out = self.model_copy(update={"message": _word(self._template, self._values, system)})
+        out._template, out._values = self._template, self._values
+        return out
+
+
+def _word(template: str, values: dict[str, Measure | str | int], system: UnitSystem) -> str:
+    return template.format(
+        **{k: m.quote(system) if isinstance(m, Measure) else m for k, m in values.items()}
+    )
 
 
 class WheeledDirection(BaseModel):
@@ -151,7 +217,13 @@ class RunResult(BaseModel):
                 r.model_copy(update={"end_rut_depth": r.end_rut_depth * length}) for r in self.rut
             ]
         return self.model_copy(
-            update={"units": system, "segments": segments, "summary": summary, "rut": rut}
+            update={
+                "units": system,
+                "segments": segments,
+                "summary": summary,
+                "rut": rut,
+                "diagnostics": [d.in_units(system) for d in self.diagnostics],
+            }
         )
 
     def to_dict(self) -> dict[str, Any]:

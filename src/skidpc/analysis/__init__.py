@@ -1,7 +1,9 @@
 """Orchestration: a machine over a trail profile (model chain of SkidPC 2000).
 
-:func:`run` takes a validated scenario in any units and returns its result in the same
-units: convert to US once, analyse, convert the result once.
+:func:`run` takes a validated scenario in any units and returns its result in the
+requested units: convert to US once, analyse through the one pipeline
+(:mod:`.pipeline`), convert the result once. :func:`rut_curves` adds the rut depth after
+each round trip. Everything below this module computes in US units.
 """
 
 from __future__ import annotations
@@ -15,31 +17,31 @@ from ..models.rut import MAX_ROUND_TRIPS, rut_curve
 from ..results import RunResult
 from ..scenario import Scenario
 from ..units import UnitSystem, output_factor
-from . import tracked, wheeled
+from .pipeline import Evaluation, evaluate, result_of
+from .values import ScenarioValues
+
+__all__ = ["RutCurves", "evaluate_scenario", "pass_ruts", "run", "rut_curves"]
+
+
+def evaluate_scenario(scenario: Scenario) -> Evaluation:
+    """The pipeline's evaluation of one scenario (converted to US units first)."""
+    return evaluate(ScenarioValues(scenario.to_us()))
 
 
 def run(scenario: Scenario, units: UnitSystem | None = None) -> RunResult:
     """Analyse a scenario; the result is in ``units`` (default: the scenario's units)."""
-    system: UnitSystem = units or scenario.units
-    us = scenario.to_us()
-    analyze = tracked.analyze_tracked if us.is_tracked else wheeled.analyze_wheeled
-    return analyze(us, units=system).in_units(system)
+    return result_of(evaluate_scenario(scenario)).in_units(units or scenario.units)
 
 
-def pass_ruts(
-    scenario: Scenario, units: UnitSystem = "us"
-) -> tuple[RunResult, npt.NDArray[np.float64] | None]:
-    """The result (US units; messages quote ``units``) and, when the rut analysis ran, the
-    rut of each pass of a round trip per segment [in], shape (segments, passes): wheeled,
-    4 or 6 wheel passes; tracked, unloaded and loaded."""
-    us = scenario.to_us()
-    if us.is_tracked:
-        t = tracked.tracked_segments(tracked.inputs_from_scenario(us))
-        result = tracked.analyze_tracked(us, units, t)
-        return result, None if result.rut is None else tracked.tracked_pass_ruts(us, t)
-    w = wheeled.wheeled_segments(wheeled.inputs_from_scenario(us))
-    result = wheeled.analyze_wheeled(us, units, w)
-    return result, None if result.rut is None else wheeled.wheeled_pass_ruts(us, w)
+def pass_ruts(scenario: Scenario) -> tuple[RunResult, npt.NDArray[np.float64] | None]:
+    """The result (US units) and, when the rut analysis ran, the rut of each pass of a
+    round trip per segment [in], shape (segments, passes): wheeled, 4 or 6 wheel passes;
+    tracked, unloaded and loaded."""
+    ev = evaluate_scenario(scenario)
+    result = result_of(ev)
+    if result.rut is None:
+        return result, None
+    return result, ev.model.pass_ruts(ev.values, ev.segments)[0]
 
 
 class RutCurves(NamedTuple):
@@ -55,7 +57,7 @@ def rut_curves(
 ) -> RutCurves:
     """The run's result and, when the rut analysis ran, its curves (rut after 1..N trips)."""
     system: UnitSystem = units or scenario.units
-    result, ruts = pass_ruts(scenario, system)
+    result, ruts = pass_ruts(scenario)
     result = result.in_units(system)
     if ruts is None:
         return RutCurves(result, None, None)

@@ -1,89 +1,122 @@
-"""Diagnostic codes, messages and suggestions (after SkidPC 2000's message boxes)."""
+"""Checks as records (code, direction, message template, suggestion), after SkidPC 2000's
+message boxes, and the diagnostics built from them.
+
+A machine model's ``failure`` array holds, per segment, 1 + the position of the first
+failing check in that model's tuple of :class:`Check` records (0: the segment passes);
+everything else about a failure — its code, the direction it concerns, its wording and the
+original's suggestion — is read from the record, never from the position.
+"""
 
 from __future__ import annotations
 
-from ..results import Diagnostic
-from ..units import UnitSystem, input_from_us, label
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any, Literal
 
-#: code → (message template, the original's suggestion). ``{j}`` is the 1-based segment.
-WHEELED_ERRORS: dict[str, tuple[str, str]] = {
-    "instability_front_tires": (
-        "Instability - front tires on segment {j} ({direction})",
-        "try to reduce load or reduce slope",
-    ),
-    "instability_rear_tires": (
-        "Instability - rear tires on segment {j} ({direction}): the rear axle carries no load",
-        "try to reduce load or reduce slope",
-    ),
-    "tire_load_exceeded": (
-        "Rated tire load exceeded on segment {j}: traction equations are not valid",
-        "use larger tires or a higher inflation pressure, or reduce the load",
-    ),
-    "load_exceeds_capacity": (
-        "Load exceeds machine capacity by {c4:.2f} % on segment {j} (slip would exceed 55 %; "
-        "try reducing the load or the slope or else a larger machine)",
-        "try reducing the load or the slope or else try upgrading skidder",
-    ),
-    "adverse_slope_too_steep": (
-        "Adverse slope too steep to climb (unloaded) on segment {j}",
-        "try to reduce slope angle",
-    ),
-    "insufficient_power_lowest_gear": (
-        "Lowest gear has insufficient power on segment {j}: the speed falls below min_speed",
-        "reduce the load or the slope, or choose a more powerful machine",
-    ),
-    "excessive_sinkage": (
-        "Excessive sinkage on segment {j}",
-        "try using wider tires, lighten the load, or wait for the soil conditions to change "
-        "(frozen soils)",
-    ),
-}
+from ..models.rut import FITTED_RANGE
+from ..results import Diagnostic, Measure
+
+Direction = Literal["loaded", "unloaded"]
+Quote = Callable[..., dict[str, Measure | str | int]]
+
+
+@dataclass(frozen=True)
+class Check:
+    """One physical check of a machine model.
+
+    code : the diagnostic code; direction : the travel direction it concerns (None: the
+    model tells, per segment); template : the message, ``str.format`` fields filled from
+    ``quote`` and ``{j}`` (1-based segment), ``{direction}``; suggestion : the original's
+    advice; quote : values the message quotes, from the model's arrays (US units).
+    """
+
+    code: str
+    template: str
+    suggestion: str
+    direction: Direction | None = None
+    quote: Quote | None = None
+
+    def diagnostic(self, segment: int, direction: Direction, *args: Any) -> Diagnostic:
+        """The error diagnostic of this check on 1-based ``segment``."""
+        values = self.quote(*args) if self.quote is not None else {}
+        return Diagnostic.worded(
+            "error",
+            self.code,
+            segment,
+            self.template,
+            self.suggestion,
+            j=segment,
+            direction=direction,
+            **values,
+        )
+
 
 RUT_CLEARANCE_SUGGESTION = (
     "lower max_rut_depth below the clearance, or choose a machine with more clearance"
 )
+_RUT_LIMITS = (
+    "maximum rut depth {max_rut} is not less than the minimum vehicle clearance {clearance}"
+)
 
 
-def error(code: str, segment: int, message: str, suggestion: str | None) -> Diagnostic:
-    return Diagnostic(
-        severity="error", code=code, segment=segment, message=message, suggestion=suggestion
+def rut_clearance_error(
+    segment: int, max_rut: float, clearance: float, tracked: bool = False
+) -> Diagnostic:
+    """``rut_exceeds_clearance`` in the wording of each part of model-notes (Part A §5:
+    "Immobilization on segment j: …"; Part B §7: "Rut depth, segment N: …"); US inputs [in]."""
+    template = (
+        "Rut depth, segment {j}: immobilization, the " + _RUT_LIMITS
+        if tracked
+        else "Immobilization on segment {j}: " + _RUT_LIMITS
+    )
+    return Diagnostic.worded(
+        "error",
+        "rut_exceeds_clearance",
+        segment,
+        template,
+        RUT_CLEARANCE_SUGGESTION,
+        j=segment,
+        max_rut=Measure(max_rut, "machine_length"),
+        clearance=Measure(clearance, "machine_length"),
     )
 
 
-def wheeled_error(code: str, segment: int, **values: object) -> Diagnostic:
-    template, suggestion = WHEELED_ERRORS[code]
-    return error(code, segment, template.format(j=segment, **values), suggestion)
+_EXTRAPOLATION = "treat this segment's rut depth as an extrapolation"
 
 
 def rut_range_warnings(
-    cone_index_psi: list[float], slash_tons_acre: list[float], units: UnitSystem
+    cone_index_psi: list[float], slash_tons_acre: list[float]
 ) -> list[Diagnostic]:
     """Warnings where the inputs leave the range Wronski and Humphreys fitted (80–240 psi,
-    0–18 tons/acre)."""
+    0–18 tons/acre; :data:`skidpc.models.rut.FITTED_RANGE`)."""
+    ci_lo, ci_hi = FITTED_RANGE["cone_index_psi"]
+    sl_lo, sl_hi = FITTED_RANGE["slash_tons_per_acre"]
     out: list[Diagnostic] = []
     for j, (ci, slash) in enumerate(zip(cone_index_psi, slash_tons_acre, strict=True), start=1):
-        if not 80.0 <= ci <= 240.0:
-            shown = f"{input_from_us(ci, 'pressure', units):.4g} {label('pressure', units)}"
+        if not ci_lo <= ci <= ci_hi:
             out.append(
-                Diagnostic(
-                    severity="warning",
-                    code="rut_cone_index_out_of_range",
-                    segment=j,
-                    message=f"Rut depth, segment {j}: cone index {shown} is outside the range the "
-                    "rut model was fitted on (80–240 psi, 552–1655 kPa)",
-                    suggestion="treat this segment's rut depth as an extrapolation",
+                Diagnostic.worded(
+                    "warning",
+                    "rut_cone_index_out_of_range",
+                    j,
+                    "Rut depth, segment {j}: cone index {ci} is outside the range the rut "
+                    "model was fitted on (80–240 psi, 552–1655 kPa)",
+                    _EXTRAPOLATION,
+                    j=j,
+                    ci=Measure(ci, "pressure", ".4g", ".4g"),
                 )
             )
-        if not 0.0 <= slash <= 18.0:
-            shown = f"{input_from_us(slash, 'slash', units):.4g} {label('slash', units)}"
+        if not sl_lo <= slash <= sl_hi:
             out.append(
-                Diagnostic(
-                    severity="warning",
-                    code="rut_slash_out_of_range",
-                    segment=j,
-                    message=f"Rut depth, segment {j}: slash {shown} is outside the range the rut "
+                Diagnostic.worded(
+                    "warning",
+                    "rut_slash_out_of_range",
+                    j,
+                    "Rut depth, segment {j}: slash {slash} is outside the range the rut "
                     "model was fitted on (0–18 tons/acre, 0–40 t/ha)",
-                    suggestion="treat this segment's rut depth as an extrapolation",
+                    _EXTRAPOLATION,
+                    j=j,
+                    slash=Measure(slash, "slash", ".4g", ".4g"),
                 )
             )
     return out

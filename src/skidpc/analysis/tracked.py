@@ -15,56 +15,24 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from ..models import logforces, production, rut, tracks
-from ..results import (
-    Diagnostic,
-    RunResult,
-    TrackedDirection,
-)
-from ..scenario import Scenario, TrackedSkidder
-from ..units import UnitSystem, label, output_factor
-from . import diagnostics as diag
-from .common import (
-    assemble_result,
-    first_failure,
-    load_and_profile_inputs,
-    segment_results,
-)
+from ..models import logforces, production, tracks
+from ..models.logforces import LOG_MODELS
+from ..models.rut import track_rut_per_pass
+from ..results import Diagnostic, RunResult, TrackedDirection
+from ..scenario import Scenario
+from .diagnostics import Direction
+from .tracked_checks import CHECKS, SUGGESTIONS
+from .values import ScenarioValues, require_us
 
 FloatArray = npt.NDArray[np.float64]
 IntArray = npt.NDArray[np.intp]
 ArrayLike = npt.ArrayLike
 MPH = 88.0  # ft/min per mph
 
-#: Failure codes in the order the checks run within one direction (model-notes §4, §5).
-#: TheoreticalVelocity runs twice (B-12), each call with its two checks.
-CHECKS = (
-    "immobilized_contact_length",  # §4 LCL <= 0
-    "reaction_search_failed",  # §4.2 equilibrium not reached (skidpc guard, B-9)
-    "insufficient_power",  # first TheoreticalVelocity call: RESIST > DP(1)
-    "insufficient_power_breakout",  # first call: DP(1) - CR - FGRADE <= BO
-    "insufficient_power",  # second call
-    "insufficient_power_breakout",  # second call
-    "tractive_effort_exceeded",
-    "breakout_exceeds_traction",
-    "tracks_spin_out",
-    "slip_out_of_range",
-)
 DIRECTIONS = ("unloaded", "loaded")
-LOG_MODELS = ("arch", "ground", "full")
-
-#: The original's suggestion for each code (SkidPC 2000 message boxes).
-SUGGESTIONS = {
-    "immobilized_contact_length": "try modifying machine specs or conditions",
-    "reaction_search_failed": "check the track layout and the machine geometry; "
-    "please report this scenario",
-    "insufficient_power": "try modifying machine specs or conditions",
-    "insufficient_power_breakout": "try modifying machine specs or conditions",
-    "tractive_effort_exceeded": "try changing soil conditions",
-    "breakout_exceeds_traction": "try modifying machine specs or conditions",
-    "tracks_spin_out": "try modifying machine specs or conditions",
-    "slip_out_of_range": "try modifying machine specs or conditions",
-}
+__all__ = ["CHECKS", "DIRECTIONS", "LOG_MODELS", "MODEL", "SUGGESTIONS", "TrackedInputs"]
+__all__ += ["TrackedSegments", "analyze_tracked", "inputs_from_scenario", "tracked_segments"]
+__all__ += ["track_rut_per_pass", "tracked_pass_ruts"]
 
 
 @dataclass(frozen=True)
@@ -175,9 +143,8 @@ def _check_inputs(a: dict[str, FloatArray], speeds: FloatArray, pulls: FloatArra
         raise ValueError("a rigid track needs track_rollers >= 1")
     arch = (a["log_model"] == 0) & (a["turn_weight"] != 0)
     if np.any(arch):
-        H = logforces.hook_height(a["hitch_height"], offset_ft=logforces.HOOK_OFFSET_FT["tracked"])
-        x = logforces.arch_span(a["log_length"], wheeled=False)
-        if np.any(arch & ~((x > 0) & (np.abs(H) < x))):
+        valid = logforces.arch_geometry_valid(a["hitch_height"], a["log_length"], wheeled=False)
+        if np.any(arch & ~valid):
             raise ValueError(
                 "the arch log model needs |H| < x (H = hitch height/12 - 1.4 ft, "
                 "x = 0.8·log length - 1 ft): log too short for the hitch height"
@@ -354,24 +321,15 @@ def tracked_segments(x: TrackedInputs) -> TrackedSegments:
 
     # loaded log forces (§3); TurnWt = 0: P1 = P2 = 0 (B-32)
     model = a["log_model"]
-    arch = logforces.arch_log_forces(
+    q, P1, P2 = logforces.log_forces(
+        model,
         Wt,
         a["log_length"],
-        logforces.hook_height(a["hitch_height"], offset_ft=logforces.HOOK_OFFSET_FT["tracked"]),
+        a["hitch_height"],
         T,
         a["skid_resistance"],
         a["butt_first"] != 0,
         wheeled=False,
-    )
-    ground = logforces.ground_skidding_log_forces(Wt, T)
-    full = logforces.suspended_log_forces(Wt, T)
-    empty = Wt == 0
-    q = np.select([model == 2, empty, model == 0], [np.nan, 0.0, arch.normal], ground.normal)
-    P1 = np.select(
-        [model == 2, empty, model == 0], [full.vertical, 0.0, arch.vertical], ground.vertical
-    )
-    P2 = np.select(
-        [model == 2, empty, model == 0], [full.tangential, 0.0, arch.tangential], ground.tangential
     )
     maxtens = np.where(model == 2, np.nan, logforces.winch_tension(P1, P2, Wt, T))
 
@@ -397,209 +355,109 @@ def tracked_segments(x: TrackedInputs) -> TrackedSegments:
     )
 
 
-def inputs_from_scenario(sc: Scenario) -> TrackedInputs:
-    """Segment arrays and machine scalars of a US tracked scenario."""
-    v = sc.vehicle
-    assert isinstance(v, TrackedSkidder)
-    seg = sc.segment
+def inputs_from_scenario(sc: Scenario | ScenarioValues) -> TrackedInputs:
+    """The array core's inputs of a US tracked scenario (or of its swept values)."""
+    x = sc if isinstance(sc, ScenarioValues) else ScenarioValues(require_us(sc))
+    machine = lambda name: x.scalar("vehicle", name)  # noqa: E731
     return TrackedInputs(
-        weight=v.weight,
-        engine_power=v.engine_power,
-        cg_x=v.cg_x,
-        cg_height=v.cg_height,
-        hitch_x=v.hitch_x,
-        hitch_height=v.hitch_height,
-        track_length=v.track_length,
-        track_width=v.track_width,
-        grouser_height=v.grouser_height,
-        shoe_area=v.shoe_area,
-        track_rollers=v.track_rollers,
-        road_wheels=v.road_wheels,
-        flexible=v.track_type == "flexible",
-        min_clearance=v.min_clearance,
-        powershift=v.powershift,
-        compaction_resistance_factor=v.compaction_resistance_factor,
-        gear_speed=np.array([g.speed for g in v.gears]),
-        gear_pull=np.array([g.drawbar_pull for g in v.gears]),
-        coarse=np.array([s.soil == "coarse" for s in seg]),
-        multiple=np.array([s.traffic == "multiple" for s in seg]),
-        **load_and_profile_inputs(sc),
+        weight=machine("weight"),
+        engine_power=machine("engine_power"),
+        cg_x=machine("cg_x"),
+        cg_height=machine("cg_height"),
+        hitch_x=machine("hitch_x"),
+        hitch_height=machine("hitch_height"),
+        track_length=machine("track_length"),
+        track_width=machine("track_width"),
+        grouser_height=machine("grouser_height"),
+        shoe_area=machine("shoe_area"),
+        track_rollers=machine("track_rollers"),
+        road_wheels=machine("road_wheels"),
+        flexible=x.scenario.vehicle.track_type == "flexible",  # type: ignore[union-attr]
+        min_clearance=machine("min_clearance"),
+        powershift=machine("powershift"),
+        compaction_resistance_factor=machine("compaction_resistance_factor"),
+        gear_speed=x.gears("speed"),
+        gear_pull=x.gears("drawbar_pull"),
+        coarse=x.segment("soil") == "coarse",
+        multiple=x.segment("traffic") == "multiple",
+        **x.load_and_profile(),
     )
 
 
-# --------------------------------------------------------------------------- messages
-def _fmt(units: UnitSystem) -> dict[str, tuple[float, str]]:
-    return {
-        "length": (output_factor("machine_length", units), label("machine_length", units)),
-        "force": (output_factor("force", units), label("force", units)),
-    }
+def tracked_pass_ruts(sc: Scenario | ScenarioValues, r: TrackedSegments) -> FloatArray:
+    """Rut of each pass of a round trip for every segment [in], shape (..., S, 2): the
+    unloaded pass, then the loaded pass (:func:`skidpc.models.rut.track_rut_per_pass`).
 
-
-def tracked_error(r: TrackedSegments, j: int, L: float, units: UnitSystem = "us") -> Diagnostic:
-    """The diagnostic of the first failing check of segment ``j`` (0-based), §7."""
-    check = int(r.failure[j]) - 1
-    code = CHECKS[check]
-    name = DIRECTIONS[int(r.failure_direction[j])]
-    d = r.unloaded if name == "unloaded" else r.loaded
-    u = _fmt(units)
-    lf, lu = u["length"]
-    ff, fu = u["force"]
-
-    def force(v: FloatArray) -> str:
-        return f"{float(v[j]) * ff:.{0 if units == 'us' else 2}f} {fu}"
-
-    if code == "immobilized_contact_length":
-        text = (
-            f"contact length {float(d.contact_length[j]) * lf:.2f} {lu} (resultant at "
-            f"{float(d.resultant_location[j]) * lf:.2f} {lu} from the front of the "
-            f"{L * lf:g} {lu} track)"
-        )
-    elif code == "reaction_search_failed":
-        text = (
-            "the search for the track reaction points did not reach equilibrium "
-            f"(force residual {float(d.force_residual[j]):.3g} lb, moment residual "
-            f"{float(d.moment_residual[j]):.3g} lb·in)"
-        )
-    elif code == "insufficient_power":
-        resist = d.first_resistance if check == 2 else d.resistance
-        text = (
-            "the vehicle does not have enough power to overcome the resisting forces "
-            f"(resistance {force(resist)} above the lowest gear's drawbar pull "
-            f"{force(d.lowest_gear_pull)})"
-        )
-    elif code == "insufficient_power_breakout":
-        cr = d.first_compaction_resistance if check == 3 else d.compaction_resistance
-        avail = d.lowest_gear_pull - cr - d.grade_resistance
-        text = (
-            "not enough vehicle power available to overcome the breakout force "
-            f"(lowest-gear pull left {force(avail)}, breakout force {force(d.breakout)})"
-        )
-    elif code == "tractive_effort_exceeded":
-        total = d.compaction_resistance + d.grade_resistance + d.internal_resistance
-        total = total + (r.log_tangential_force if name == "loaded" else 0.0)
-        text = (
-            "the resistances exceed the maximum tractive effort that the tracks can "
-            f"develop (resistances {force(total)}, tractive effort {force(d.tractive_effort)})"
-        )
-    elif code == "breakout_exceeds_traction":
-        left = d.tractive_effort - d.compaction_resistance - d.grade_resistance
-        left = left - d.internal_resistance
-        text = (
-            "the breakout resistances exceed the maximum tractive effort that the tracks "
-            f"can develop (tractive effort left {force(left)}, breakout force "
-            f"{force(d.breakout)})"
-        )
-    elif code == "tracks_spin_out":
-        text = (
-            "tracks spin out at 100 % slip (corrected drawbar pull coefficient "
-            f"{float(d.corrected_pull[j]):.4f} at or above {float(d.spin_out_threshold[j]):g})"
-        )
-    else:  # slip_out_of_range
-        text = (
-            f"slip is negative or 100 % or more (slip {float(d.raw_slip[j]):.4f}, "
-            "allowed from -0.01 to below 1)"
-        )
-    return diag.error(code, j + 1, f"Segment {j + 1} ({name} direction): {text}", SUGGESTIONS[code])
-
-
-# --------------------------------------------------------------------------- scenario
-def analyze_tracked(
-    sc: Scenario, units: UnitSystem = "us", computed: TrackedSegments | None = None
-) -> RunResult:
-    """Run a tracked scenario given in US units; messages quote values in ``units``.
-
-    ``computed``: the scenario's :func:`tracked_segments`, when already computed."""
-    v = sc.vehicle
-    assert isinstance(v, TrackedSkidder)
-    if sc.wants_rut and v.road_wheel_diameter is None:
-        raise ValueError("vehicle.road_wheel_diameter is required for the tracked rut depth")
-    r = computed if computed is not None else tracked_segments(inputs_from_scenario(sc))
-    failed = first_failure(r.failure)
-    n_ok = len(sc.segment) if failed is None else failed
-    segments = segment_results(
-        sc,
-        n_ok,
-        r.log_normal_force,
-        r.log_tangential_force,
-        r.winch_tension,
-        lambda j: _direction_result(r.loaded, j),
-        lambda j: _direction_result(r.unloaded, j),
-    )
-    error = None if failed is None else tracked_error(r, failed, v.track_length, units)
-    return assemble_result(
-        sc,
-        segments,
-        error,
-        float(np.sum(r.travel_time)),
-        v.min_clearance,
-        lambda: tracked_pass_ruts(sc, r),
-        units,
-    )
-
-
-def _direction_result(d: TrackedDirectionArrays, j: int) -> TrackedDirection:
-    return TrackedDirection(
-        speed=float(d.speed[j]),
-        slip=float(d.slip[j]),
-        resultant_location=float(d.resultant_location[j]),
-        contact_length=float(d.contact_length[j]),
-        max_pressure=float(d.max_pressure[j]),
-    )
-
-
-# --------------------------------------------------------------------------- rut depth
-def track_rut_per_pass(
-    gross_weight: ArrayLike,
-    wheels_per_side: ArrayLike,
-    track_width: ArrayLike,
-    track_length: ArrayLike,
-    shoe_area: ArrayLike,
-    wheel_diameter: ArrayLike,
-    cone_index: ArrayLike,
-    slash: ArrayLike,
-) -> FloatArray:
-    """Rut of one track pass [in] (model-notes §6, B-18 to B-20; Wronski and Humphreys).
-
-    ``MMP = 1.26·GCW/(2·NW·b·sqrt(pitch·RWDia))`` (pitch = AShoe/b),
-    ``NGP = (GCW/2)/(b·L)``, ``EGP = 0.8·NGP·(MMP/(2·NGP))^1.23``,
-    ``rut = 4.61·(150/2.54)/(BCI/(EGP·SF))^(13/5)``.
-
-    gross_weight : GCW of the pass's direction [lb]; wheels_per_side : NW (rollers of a
-    rigid track, road wheels of a flexible one); track_width : b [in]; track_length : L
-    [in]; shoe_area : AShoe [in²]; wheel_diameter : RWDia [in]; cone_index : BCI [psi];
-    slash : [tons/acre]. Arrays broadcast.
-    """
-    b = np.asarray(track_width, dtype=float)
-    mmp = rut.track_mean_maximum_pressure(
-        gross_weight, wheels_per_side, b, np.asarray(shoe_area, dtype=float) / b, wheel_diameter
-    )
-    ngp = rut.track_nominal_ground_pressure(gross_weight, b, track_length)
-    egp = rut.track_effective_ground_pressure(ngp, mmp)
-    return rut.rut_per_pass(cone_index, egp * rut.slash_factor(slash), rut.TRACK_RUT_LENGTH_IN)
-
-
-def tracked_pass_ruts(sc: Scenario, r: TrackedSegments) -> FloatArray:
-    """Rut of each pass of a round trip for every segment, shape (segments, 2):
-    column 0 the unloaded pass, column 1 the loaded pass [in] (for rut curves).
-
-    ``sc`` in US units with ``vehicle.road_wheel_diameter``; ``r`` from
+    ``sc`` a US scenario (or its values) with ``vehicle.road_wheel_diameter``; ``r`` from
     :func:`tracked_segments` of the same scenario.
     """
-    v = sc.vehicle
-    assert isinstance(v, TrackedSkidder)
-    if v.road_wheel_diameter is None:
+    x = sc if isinstance(sc, ScenarioValues) else ScenarioValues(require_us(sc))
+    machine = lambda name: np.asarray(x.scalar("vehicle", name), dtype=float)  # noqa: E731
+    if x.scenario.vehicle.road_wheel_diameter is None:  # type: ignore[union-attr]
         raise ValueError("vehicle.road_wheel_diameter is required for the tracked rut depth")
-    nw = v.road_wheels if v.track_type == "flexible" else v.track_rollers
+    flexible = x.scenario.vehicle.track_type == "flexible"  # type: ignore[union-attr]
+    nw = machine("road_wheels" if flexible else "track_rollers")
     gcw = np.stack([r.unloaded.gross_weight, r.loaded.gross_weight], axis=-1)
-    ci = np.array([s.cone_index for s in sc.segment])[:, None]
-    slash = np.array([s.slash for s in sc.segment])[:, None]
     return track_rut_per_pass(
         gcw,
-        nw,
-        v.track_width,
-        v.track_length,
-        v.shoe_area,
-        v.road_wheel_diameter,
-        ci,
-        slash,
+        nw[..., None],
+        machine("track_width")[..., None],
+        machine("track_length")[..., None],
+        machine("shoe_area")[..., None],
+        machine("road_wheel_diameter")[..., None],
+        x.segment("cone_index")[..., None],
+        x.segment("slash")[..., None],
     )
+
+
+class TrackedModel:
+    """The tracked skidder (crawler, model-notes Part B), for the pipeline."""
+
+    checks = CHECKS
+    tracked = True
+
+    def inputs(self, values: ScenarioValues) -> TrackedInputs:
+        return inputs_from_scenario(values)
+
+    def segments(self, inputs: TrackedInputs) -> TrackedSegments:
+        return tracked_segments(inputs)
+
+    def clearance(self, values: ScenarioValues) -> Any:
+        """The machine's minimum ground clearance [in] (model-notes Part B §7)."""
+        return np.asarray(values.scalar("vehicle", "min_clearance"), dtype=float)
+
+    def pass_ruts(self, values: ScenarioValues, segments: TrackedSegments) -> FloatArray:
+        return tracked_pass_ruts(values, segments)
+
+    def directions(
+        self, r: TrackedSegments, v: int, j: int
+    ) -> tuple[TrackedDirection, TrackedDirection]:
+        def direction(d: TrackedDirectionArrays) -> TrackedDirection:
+            return TrackedDirection(
+                speed=float(d.speed[v, j]),
+                slip=float(d.slip[v, j]),
+                resultant_location=float(d.resultant_location[v, j]),
+                contact_length=float(d.contact_length[v, j]),
+                max_pressure=float(d.max_pressure[v, j]),
+            )
+
+        return direction(r.loaded), direction(r.unloaded)
+
+    def error(self, r: TrackedSegments, values: ScenarioValues, v: int, j: int) -> Diagnostic:
+        """The diagnostic of the first failing check of segment ``j`` (0-based), §7."""
+        check = CHECKS[int(r.failure[v, j]) - 1]
+        name: Direction = "unloaded" if int(r.failure_direction[v, j]) == 0 else "loaded"
+        d = r.unloaded if name == "unloaded" else r.loaded
+        track_length = values.at("vehicle", "track_length", v)
+        return check.diagnostic(j + 1, name, d, r, v, j, track_length)
+
+
+MODEL = TrackedModel()
+
+
+def analyze_tracked(sc: Scenario) -> RunResult:
+    """Run a tracked scenario given in US units (the result in US units; TypeError for an
+    SI scenario). :func:`skidpc.run` takes any units."""
+    from .pipeline import evaluate, result_of
+
+    return result_of(evaluate(ScenarioValues(require_us(sc, "analyze_tracked"))))

@@ -8,44 +8,96 @@ Everything here is in the seed's US units.
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
 
-from ..models import logforces, production, rut, tires, traction
-from ..results import (
-    RunResult,
-    WheeledDirection,
-)
-from ..scenario import BOGIE_KINDS, Scenario, WheeledVehicle
-from ..units import UnitSystem
-from . import diagnostics as diag
-from .common import (
-    assemble_result,
-    first_failure,
-    load_and_profile_inputs,
-    segment_results,
-)
+from ..models import logforces, production, tires, traction
+from ..models.logforces import LOG_MODELS
+from ..models.rut import wheel_pass_loads, wheel_rut_per_pass
+from ..results import Diagnostic, Measure, RunResult, WheeledDirection
+from ..scenario import Scenario
+from .diagnostics import Check
+from .values import ScenarioValues, require_us
 
 FloatArray = npt.NDArray[np.float64]
 ArrayLike = npt.ArrayLike
 MPH = traction.FT_PER_MIN_PER_MPH
+__all__ = ["CHECKS", "LOG_MODELS", "MODEL", "WheeledInputs", "WheeledSegments"]
+__all__ += ["analyze_wheeled", "inputs_from_scenario", "wheeled_segments"]
+__all__ += ["wheel_pass_loads", "wheeled_rut_per_pass", "wheeled_pass_ruts"]
+wheeled_rut_per_pass = wheel_rut_per_pass  # its home is skidpc.models.rut
 
-#: Failure codes in the order the checks run within a segment (model-notes §3.2–§3.5).
-CHECKS = (
-    "instability_front_tires",  # loaded N1 < 100
-    "instability_rear_tires",  # loaded N2 <= 0
-    "tire_load_exceeded",
-    "load_exceeds_capacity",
-    "instability_front_tires",  # unloaded N5 < 100
-    "instability_rear_tires",  # unloaded N6 <= 0
-    "adverse_slope_too_steep",
-    "insufficient_power_lowest_gear",
-    "excessive_sinkage",
+_INSTABLE = "try to reduce load or reduce slope"
+_CAPACITY = "try reducing the load or the slope or else try upgrading skidder"
+
+
+def _capacity_excess(r: WheeledSegments, v: int, j: int) -> dict[str, Measure | str | int]:
+    return {"c4": Measure(float(r.capacity_excess[v, j]), None, ".2f", ".2f")}
+
+
+#: The checks in the order they run within a segment (model-notes §3.2–§3.5);
+#: ``WheeledSegments.failure`` is 1 + the index of the first failing one.
+CHECKS: tuple[Check, ...] = (
+    Check(
+        "instability_front_tires",
+        "Instability - front tires on segment {j} ({direction})",
+        _INSTABLE,
+        "loaded",
+    ),  # loaded N1 < 100
+    Check(
+        "instability_rear_tires",
+        "Instability - rear tires on segment {j} ({direction}): the rear axle carries no load",
+        _INSTABLE,
+        "loaded",
+    ),  # loaded N2 <= 0
+    Check(
+        "tire_load_exceeded",
+        "Rated tire load exceeded on segment {j}: traction equations are not valid",
+        "use larger tires or a higher inflation pressure, or reduce the load",
+        "loaded",
+    ),
+    Check(
+        "load_exceeds_capacity",
+        "Load exceeds machine capacity by {c4} % on segment {j} (slip would exceed 55 %; "
+        "try reducing the load or the slope or else a larger machine)",
+        _CAPACITY,
+        "loaded",
+        _capacity_excess,
+    ),
+    Check(
+        "instability_front_tires",
+        "Instability - front tires on segment {j} ({direction})",
+        _INSTABLE,
+        "unloaded",
+    ),  # unloaded N5 < 100
+    Check(
+        "instability_rear_tires",
+        "Instability - rear tires on segment {j} ({direction}): the rear axle carries no load",
+        _INSTABLE,
+        "unloaded",
+    ),  # unloaded N6 <= 0
+    Check(
+        "adverse_slope_too_steep",
+        "Adverse slope too steep to climb (unloaded) on segment {j}",
+        "try to reduce slope angle",
+        "unloaded",
+    ),
+    Check(
+        "insufficient_power_lowest_gear",
+        "Lowest gear has insufficient power on segment {j}: the speed falls below min_speed",
+        "reduce the load or the slope, or choose a more powerful machine",
+    ),  # either direction
+    Check(
+        "excessive_sinkage",
+        "Excessive sinkage on segment {j}",
+        "try using wider tires, lighten the load, or wait for the soil conditions to change "
+        "(frozen soils)",
+        "loaded",
+    ),
 )
-LOG_MODELS = ("arch", "ground", "full")
 
 
 @dataclass(frozen=True)
@@ -101,6 +153,7 @@ class WheeledSegments:
     travel_time: FloatArray  # min, out and back over the segment
     failure: npt.NDArray[np.intp]  # index into CHECKS + 1; 0 where the segment passes
     capacity_excess: FloatArray  # C4 [%] where the loaded slip search failed
+    min_speed: FloatArray  # mph, the lowest usable speed (broadcast over the segments)
 
 
 def wheeled_segments(x: WheeledInputs) -> WheeledSegments:
@@ -126,19 +179,10 @@ def wheeled_segments(x: WheeledInputs) -> WheeledSegments:
 
     # 3.1 log forces
     model = a["log_model"]
-    arch = logforces.arch_log_forces(
-        Wt,
-        a["log_length"],
-        logforces.hook_height(Yp),
-        T,
-        a["skid_resistance"],
-        a["butt_first"] != 0,
+    _require_arch_geometry(model, Wt, Yp, a["log_length"])
+    q, P1, P2 = logforces.log_forces(
+        model, Wt, a["log_length"], Yp, T, a["skid_resistance"], a["butt_first"] != 0
     )
-    ground = logforces.ground_skidding_log_forces(Wt, T)
-    full = logforces.suspended_log_forces(Wt, T)
-    q = np.select([model == 0, model == 1], [arch.normal, ground.normal], np.nan)
-    P1 = np.select([model == 0, model == 1], [arch.vertical, ground.vertical], full.vertical)
-    P2 = np.select([model == 0, model == 1], [arch.tangential, ground.tangential], full.tangential)
     maxtens = np.where(model == 2, np.nan, logforces.winch_tension(P1, P2, Wt, T))
 
     # 3.2 loaded axle loads and checks
@@ -247,136 +291,121 @@ def wheeled_segments(x: WheeledInputs) -> WheeledSegments:
         travel_time=production.segment_travel_time(a["distance"], V2, V3).reshape(shape),
         failure=failure.reshape(shape),
         capacity_excess=C4.reshape(shape),
+        min_speed=a["min_speed"].reshape(shape),
     )
 
 
-def wheel_pass_loads(
-    front: ArrayLike,
-    rear: ArrayLike,
-    unloaded_front: ArrayLike,
-    unloaded_rear: ArrayLike,
-    bogie: bool,
-) -> FloatArray:
-    """Tire load of each wheel pass of one round trip [lb] (model-notes §5.3, A-17 to A-19).
-
-    Skidder: front and rear unloaded, then front and rear loaded (axle/2). Forwarder and
-    clambunk: front (axle/2) and the two bogie axles (bogie/4), unloaded then loaded.
-    Returns shape (..., 4) or (..., 6).
-    """
-    N1, N2 = np.asarray(front, dtype=float), np.asarray(rear, dtype=float)
-    N5, N6 = np.asarray(unloaded_front, dtype=float), np.asarray(unloaded_rear, dtype=float)
-    if bogie:
-        return np.stack([N5 / 2, N6 / 4, N6 / 4, N1 / 2, N2 / 4, N2 / 4], axis=-1)
-    return np.stack([N5 / 2, N6 / 2, N1 / 2, N2 / 2], axis=-1)
+def _require_arch_geometry(
+    model: FloatArray, turn_weight: FloatArray, hitch_height: FloatArray, log_length: FloatArray
+) -> None:
+    """ValueError where the arch model is asked for an impossible geometry (the scenario
+    schema refuses it with the same rule, :func:`logforces.arch_geometry_valid`)."""
+    arch = (model == 0) & (turn_weight != 0)
+    if np.any(arch & ~logforces.arch_geometry_valid(hitch_height, log_length)):
+        raise ValueError(
+            "the arch log model needs |H| < x (H = hitch height/12 - 1 ft, "
+            "x = 0.8·log length - 1 ft): log too short for the hitch height"
+        )
 
 
-def wheeled_rut_per_pass(
-    pass_loads: ArrayLike,
-    width: ArrayLike,
-    diameter: ArrayLike,
-    cone_index: ArrayLike,
-    slash: ArrayLike,
-) -> FloatArray:
-    """Rut of each wheel pass [in]: NGP per tire with the slash factor, then Wronski and
-    Humphreys (model-notes §5.2–5.4). ``pass_loads`` shape (..., n); others (...)."""
-    sf = rut.slash_factor(slash)[..., None]
-    b = np.asarray(width, dtype=float)[..., None]
-    d = np.asarray(diameter, dtype=float)[..., None]
-    ngp = rut.wheel_ground_pressure(pass_loads, b, d, sf)
-    return rut.rut_per_pass(np.asarray(cone_index, dtype=float)[..., None], ngp, d)
-
-
-def inputs_from_scenario(sc: Scenario) -> WheeledInputs:
-    """Segment arrays and machine scalars of a US scenario."""
-    v = sc.vehicle
-    assert isinstance(v, WheeledVehicle)
+def inputs_from_scenario(sc: Scenario | ScenarioValues) -> WheeledInputs:
+    """The array core's inputs of a US scenario (or of its swept values)."""
+    x = sc if isinstance(sc, ScenarioValues) else ScenarioValues(require_us(sc))
+    tire = lambda name: x.scalar("tires", name)  # noqa: E731
+    machine = lambda name: x.scalar("vehicle", name)  # noqa: E731
     return WheeledInputs(
-        bogie=v.kind in BOGIE_KINDS,
-        weight=v.weight,
-        engine_power=v.engine_power,
-        driveline_efficiency=v.driveline_efficiency,
-        cg_x=v.cg_x,
-        cg_height=v.cg_height,
-        hitch_x=v.hitch_x,
-        hitch_height=v.hitch_height,
-        wheelbase=v.wheelbase,
-        ballast_per_front_wheel=v.ballast_per_front_wheel,
-        diameter=v.tires.diameter,
-        width=v.tires.width,
-        rim_diameter=v.tires.rim_diameter,
-        ply_rating=v.tires.ply_rating,
-        front_inflation=v.tires.front_inflation,
-        rear_inflation=v.tires.rear_inflation,
-        min_speed=v.effective_min_speed,
-        max_speed=v.effective_max_speed,
-        **load_and_profile_inputs(sc),
+        bogie=x.is_bogie,
+        weight=machine("weight"),
+        engine_power=machine("engine_power"),
+        driveline_efficiency=machine("driveline_efficiency"),
+        cg_x=machine("cg_x"),
+        cg_height=machine("cg_height"),
+        hitch_x=machine("hitch_x"),
+        hitch_height=machine("hitch_height"),
+        wheelbase=machine("wheelbase"),
+        ballast_per_front_wheel=machine("ballast_per_front_wheel"),
+        diameter=tire("diameter"),
+        width=tire("width"),
+        rim_diameter=tire("rim_diameter"),
+        ply_rating=tire("ply_rating"),
+        front_inflation=tire("front_inflation"),
+        rear_inflation=tire("rear_inflation"),
+        min_speed=x.min_speed(),
+        max_speed=x.max_speed(),
+        **x.load_and_profile(),
     )
 
 
-def analyze_wheeled(
-    sc: Scenario, units: UnitSystem = "us", computed: WheeledSegments | None = None
-) -> RunResult:
-    """Run a wheeled scenario given in US units; messages quote values in ``units``.
-
-    ``computed``: the scenario's :func:`wheeled_segments`, when already computed."""
-    v = sc.vehicle
-    assert isinstance(v, WheeledVehicle)
-    r = computed if computed is not None else wheeled_segments(inputs_from_scenario(sc))
-    failed = first_failure(r.failure)
-
-    def direction_of(
-        speed: FloatArray, slip: FloatArray, front: FloatArray, rear: FloatArray
-    ) -> Callable[[int], WheeledDirection]:
-        return lambda j: WheeledDirection(
-            speed=float(speed[j]),
-            slip=float(slip[j]),
-            front_load=float(front[j]),
-            rear_load=float(rear[j]),
-            contact_stress_front=float(r.contact_stress_front[j]),
-            contact_stress_rear=float(r.contact_stress_rear[j]),
-        )
-
-    loaded = direction_of(r.speed, r.slip, r.front_load, r.rear_load)
-    unloaded = direction_of(
-        r.unloaded_speed, r.unloaded_slip, r.unloaded_front_load, r.unloaded_rear_load
-    )
-    n_ok = len(sc.segment) if failed is None else failed
-    segments = segment_results(
-        sc, n_ok, r.log_normal_force, r.log_tangential_force, r.winch_tension, loaded, unloaded
-    )
-    error = None
-    if failed is not None:
-        check = int(r.failure[n_ok]) - 1
-        direction = "unloaded" if check in (4, 5) else "loaded"
-        error = diag.wheeled_error(
-            CHECKS[check], n_ok + 1, direction=direction, c4=float(r.capacity_excess[n_ok])
-        )
-    return assemble_result(
-        sc,
-        segments,
-        error,
-        float(np.sum(r.travel_time)),
-        v.tires.diameter / 2.0,
-        lambda: wheeled_pass_ruts(sc, r),
-        units,
-    )
-
-
-def wheeled_pass_ruts(sc: Scenario, r: WheeledSegments) -> FloatArray:
-    """Rut of each wheel pass of a round trip for every segment, shape (segments, passes)."""
-    v = sc.vehicle
-    assert isinstance(v, WheeledVehicle)
+def wheeled_pass_ruts(sc: Scenario | ScenarioValues, r: WheeledSegments) -> FloatArray:
+    """Rut of each wheel pass of a round trip for every segment [in], shape (..., S, passes)
+    (:func:`skidpc.models.rut.wheel_pass_loads` and :func:`~skidpc.models.rut.wheel_rut_per_pass`)."""
+    x = sc if isinstance(sc, ScenarioValues) else ScenarioValues(require_us(sc))
     loads = wheel_pass_loads(
-        r.front_load,
-        r.rear_load,
-        r.unloaded_front_load,
-        r.unloaded_rear_load,
-        v.kind in BOGIE_KINDS,
+        r.front_load, r.rear_load, r.unloaded_front_load, r.unloaded_rear_load, x.is_bogie
     )
-    return wheeled_rut_per_pass(
+    return wheel_rut_per_pass(
         loads,
-        v.tires.width,
-        v.tires.diameter,
-        np.array([s.cone_index for s in sc.segment]),
-        np.array([s.slash for s in sc.segment]),
+        np.asarray(x.scalar("tires", "width"), dtype=float),
+        np.asarray(x.scalar("tires", "diameter"), dtype=float),
+        x.segment("cone_index"),
+        x.segment("slash"),
     )
+
+
+class WheeledModel:
+    """Rubber-tired skidders, forwarders and clambunks (model-notes Part A), for the pipeline."""
+
+    checks = CHECKS
+    tracked = False
+
+    def inputs(self, values: ScenarioValues) -> WheeledInputs:
+        return inputs_from_scenario(values)
+
+    def segments(self, inputs: WheeledInputs) -> WheeledSegments:
+        return wheeled_segments(inputs)
+
+    def clearance(self, values: ScenarioValues) -> Any:
+        """Half the tire diameter [in] (model-notes A-22)."""
+        return np.asarray(values.scalar("tires", "diameter"), dtype=float) / 2.0
+
+    def pass_ruts(self, values: ScenarioValues, segments: WheeledSegments) -> FloatArray:
+        return wheeled_pass_ruts(values, segments)
+
+    def directions(
+        self, r: WheeledSegments, v: int, j: int
+    ) -> tuple[WheeledDirection, WheeledDirection]:
+        def direction(
+            speed: FloatArray, slip: FloatArray, front: FloatArray, rear: FloatArray
+        ) -> WheeledDirection:
+            return WheeledDirection(
+                speed=float(speed[v, j]),
+                slip=float(slip[v, j]),
+                front_load=float(front[v, j]),
+                rear_load=float(rear[v, j]),
+                contact_stress_front=float(r.contact_stress_front[v, j]),
+                contact_stress_rear=float(r.contact_stress_rear[v, j]),
+            )
+
+        loaded = direction(r.speed, r.slip, r.front_load, r.rear_load)
+        unloaded = direction(
+            r.unloaded_speed, r.unloaded_slip, r.unloaded_front_load, r.unloaded_rear_load
+        )
+        return loaded, unloaded
+
+    def error(self, r: WheeledSegments, values: ScenarioValues, v: int, j: int) -> Diagnostic:
+        check = CHECKS[int(r.failure[v, j]) - 1]
+        direction = check.direction
+        if direction is None:  # the speed fell below min_speed loaded or unloaded
+            direction = "loaded" if r.speed[v, j] < r.min_speed[v, j] else "unloaded"
+        return check.diagnostic(j + 1, direction, r, v, j)
+
+
+MODEL = WheeledModel()
+
+
+def analyze_wheeled(sc: Scenario) -> RunResult:
+    """Run a wheeled scenario given in US units (the result in US units; TypeError for an
+    SI scenario). :func:`skidpc.run` takes any units."""
+    from .pipeline import evaluate, result_of
+
+    return result_of(evaluate(ScenarioValues(require_us(sc, "analyze_wheeled"))))

@@ -176,3 +176,78 @@ def rut_curve(rut_per_pass_in: ArrayLike, round_trips: int) -> FloatArray:
     Q = np.sum(np.asarray(rut_per_pass_in, dtype=float) ** 2, axis=-1)
     m = np.arange(1, round_trips + 1)
     return np.sqrt(np.multiply.outer(Q, m))
+
+
+# --------------------------------------------------------------------------- per pass
+def wheel_pass_loads(
+    front: ArrayLike,
+    rear: ArrayLike,
+    unloaded_front: ArrayLike,
+    unloaded_rear: ArrayLike,
+    bogie: bool,
+) -> FloatArray:
+    """Tire load of each wheel pass of one round trip [lb] (model-notes §5.3, A-17 to A-19).
+
+    Skidder: front and rear unloaded, then front and rear loaded (axle/2). Forwarder and
+    clambunk: front (axle/2) and the two bogie axles (bogie/4), unloaded then loaded.
+    front, rear, unloaded_front, unloaded_rear : axle loads N1, N2, N5, N6 [lb].
+    Returns shape (..., 4) or (..., 6).
+
+    >>> wheel_pass_loads(10000, 20000, 12000, 8000, False).tolist()
+    [6000.0, 4000.0, 5000.0, 10000.0]
+    """
+    N1, N2 = np.asarray(front, dtype=float), np.asarray(rear, dtype=float)
+    N5, N6 = np.asarray(unloaded_front, dtype=float), np.asarray(unloaded_rear, dtype=float)
+    if bogie:
+        return np.stack([N5 / 2, N6 / 4, N6 / 4, N1 / 2, N2 / 4, N2 / 4], axis=-1)
+    return np.stack([N5 / 2, N6 / 2, N1 / 2, N2 / 2], axis=-1)
+
+
+def wheel_rut_per_pass(
+    pass_loads: ArrayLike,
+    width: ArrayLike,
+    diameter: ArrayLike,
+    cone_index: ArrayLike,
+    slash: ArrayLike,
+) -> FloatArray:
+    """Rut of each wheel pass [in]: NGP per tire with the slash factor, then Wronski and
+    Humphreys (model-notes §5.2–5.4; :func:`wheel_ground_pressure`, :func:`rut_per_pass`).
+
+    pass_loads : tire load of each pass [lb], shape (..., n); width, diameter : tire
+    section width and diameter [in]; cone_index [psi]; slash [tons/acre]; shape (...).
+    """
+    sf = slash_factor(slash)[..., None]
+    b = np.asarray(width, dtype=float)[..., None]
+    d = np.asarray(diameter, dtype=float)[..., None]
+    ngp = wheel_ground_pressure(pass_loads, b, d, sf)
+    return rut_per_pass(np.asarray(cone_index, dtype=float)[..., None], ngp, d)
+
+
+def track_rut_per_pass(
+    gross_weight: ArrayLike,
+    wheels_per_side: ArrayLike,
+    track_width: ArrayLike,
+    track_length: ArrayLike,
+    shoe_area: ArrayLike,
+    wheel_diameter: ArrayLike,
+    cone_index: ArrayLike,
+    slash: ArrayLike,
+) -> FloatArray:
+    """Rut of one track pass [in] (model-notes §6, B-18 to B-20; Wronski and Humphreys).
+
+    ``MMP = 1.26·GCW/(2·NW·b·sqrt(pitch·RWDia))`` (pitch = AShoe/b),
+    ``NGP = (GCW/2)/(b·L)``, ``EGP = 0.8·NGP·(MMP/(2·NGP))^1.23``,
+    ``rut = 4.61·(150/2.54)/(BCI/(EGP·SF))^(13/5)``.
+
+    gross_weight : GCW of the pass's direction [lb]; wheels_per_side : NW (rollers of a
+    rigid track, road wheels of a flexible one); track_width : b [in]; track_length : L
+    [in]; shoe_area : AShoe [in²]; wheel_diameter : RWDia [in]; cone_index : BCI [psi];
+    slash : [tons/acre]. Arrays broadcast.
+    """
+    b = np.asarray(track_width, dtype=float)
+    mmp = track_mean_maximum_pressure(
+        gross_weight, wheels_per_side, b, np.asarray(shoe_area, dtype=float) / b, wheel_diameter
+    )
+    ngp = track_nominal_ground_pressure(gross_weight, b, track_length)
+    egp = track_effective_ground_pressure(ngp, mmp)
+    return rut_per_pass(cone_index, egp * slash_factor(slash), TRACK_RUT_LENGTH_IN)

@@ -1,0 +1,258 @@
+"""One analysis pipeline for every machine family: a machine model over a trail profile.
+
+:func:`machine_model` chooses the family of a scenario (the only place that does);
+:func:`evaluate` runs the model's array core once for one scenario or for every variant of
+a sweep (a leading variant axis) and derives, as arrays, the first failure, the production
+summary and the rut analysis; :func:`result_of` turns one variant of an evaluation into the
+typed :class:`~skidpc.results.RunResult` (US units). Single runs and sweeps share every
+line of it, so they give the same numbers.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, fields, is_dataclass
+from typing import Any, Protocol
+
+import numpy as np
+import numpy.typing as npt
+
+from ..models import production, rut
+from ..results import (
+    Diagnostic,
+    RunResult,
+    RutResult,
+    SegmentResult,
+    Summary,
+    TrackedDirection,
+    WheeledDirection,
+)
+from ..scenario import Scenario
+from . import diagnostics as diag
+from .values import ScenarioValues
+
+FloatArray = npt.NDArray[np.float64]
+IntArray = npt.NDArray[np.intp]
+Direction = WheeledDirection | TrackedDirection
+
+
+class MachineModel(Protocol):
+    """What the pipeline needs of a machine family (implemented by :mod:`.wheeled` and
+    :mod:`.tracked`). Arrays of ``segments`` are indexed ``[variant, segment]``."""
+
+    #: The family's checks; ``segments.failure`` is 1 + the index of the failing one.
+    checks: tuple[diag.Check, ...]
+    tracked: bool
+
+    def inputs(self, values: ScenarioValues) -> Any:
+        """The array core's inputs (US units) from the scenario's values."""
+
+    def segments(self, inputs: Any) -> Any:
+        """The array core: every segment (and variant) at once. The result has ``failure``,
+        ``travel_time``, ``log_normal_force``, ``log_tangential_force``, ``winch_tension``."""
+
+    def clearance(self, values: ScenarioValues) -> Any:
+        """The clearance the rut limit must stay below [in] (scalar or ``(V, 1)``)."""
+
+    def pass_ruts(self, values: ScenarioValues, segments: Any) -> FloatArray:
+        """Rut of each pass of a round trip [in], shape ``(V, S, passes)``."""
+
+    def directions(self, segments: Any, v: int, j: int) -> tuple[Direction, Direction]:
+        """The loaded and unloaded results of segment ``j`` of variant ``v``."""
+
+    def error(self, segments: Any, values: ScenarioValues, v: int, j: int) -> Diagnostic:
+        """The diagnostic of the first failing check of segment ``j`` of variant ``v``."""
+
+
+def machine_model(sc: Scenario) -> MachineModel:
+    """The machine model of a scenario's vehicle family (the one place that chooses)."""
+    from . import tracked, wheeled
+
+    return tracked.MODEL if sc.is_tracked else wheeled.MODEL
+
+
+def as_rows(obj: Any, count: int) -> Any:
+    """Every array of a model's result reshaped to ``(variants, count)`` (views)."""
+    if is_dataclass(obj) and not isinstance(obj, type):
+        return type(obj)(**{f.name: as_rows(getattr(obj, f.name), count) for f in fields(obj)})
+    return np.reshape(obj, (-1, count))
+
+
+def _per_variant(value: Any, variants: int) -> FloatArray:
+    return np.broadcast_to(np.asarray(value, dtype=float).reshape(-1), (variants,))
+
+
+@dataclass(frozen=True)
+class Evaluation:
+    """A machine model over a profile for ``V`` variants (US units; arrays ``(V, ...)``).
+
+    first_failure : 0-based segment of the first mobility failure, -1 if none;
+    summary : production fields (NaN where the mobility analysis failed);
+    rut_blocked : 0-based segment whose ``max_rut_depth`` is not below the clearance, -1;
+    rut : the closed-form rut outcome per segment, None when the rut analysis is not asked.
+    """
+
+    model: MachineModel
+    values: ScenarioValues
+    segments: Any
+    first_failure: IntArray
+    summary: dict[str, FloatArray]
+    max_rut_depth: FloatArray
+    clearance: FloatArray
+    rut_blocked: IntArray
+    rut: rut.RutOutcome | None
+
+    @property
+    def variants(self) -> int:
+        return int(self.first_failure.shape[0])
+
+    @property
+    def ok(self) -> npt.NDArray[np.bool_]:
+        """As ``RunResult.ok``: no mobility failure and the rut limits below the clearance."""
+        return (self.first_failure < 0) & (self.rut_blocked < 0)
+
+
+def _first(mask: npt.NDArray[np.bool_]) -> IntArray:
+    """0-based index of the first True along the last axis, -1 where none."""
+    return np.where(mask.any(axis=-1), np.argmax(mask, axis=-1), -1).astype(np.intp)
+
+
+def summarize(values: ScenarioValues, travel_time: FloatArray) -> dict[str, FloatArray]:
+    """The production summary of model-notes §4 from the travel time of a turn [min], (V,)."""
+    op = values.operation
+    t2 = production.turn_time(travel_time, op("terminal_time"))
+    lbs = production.pounds_per_hour(op("turn_weight"), t2, op("delay"))
+    V = travel_time.shape[0]
+    return {
+        "turn_weight": _per_variant(op("turn_weight"), V),
+        "turn_time": t2,
+        "production_mbf_per_hour": production.volume_per_hour(lbs, op("weight_per_mbf")),
+        "production_ccf_per_hour": production.volume_per_hour(lbs, op("weight_per_ccf")),
+        "cost_per_mbf": production.cost_per_unit(op("operating_cost"), lbs, op("weight_per_mbf")),
+        "cost_per_ccf": production.cost_per_unit(op("operating_cost"), lbs, op("weight_per_ccf")),
+        "travel_time": travel_time,
+    }
+
+
+def evaluate(values: ScenarioValues) -> Evaluation:
+    """Run the scenario's machine model over its profile for every variant of ``values``."""
+    sc = values.scenario
+    model = machine_model(sc)
+    S = len(sc.segment)
+    segs = as_rows(model.segments(model.inputs(values)), S)
+    failure = segs.failure
+    V = failure.shape[0]
+    first = _first(failure != 0)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        summary = summarize(values, np.sum(segs.travel_time, axis=-1))
+    failed = first >= 0
+    summary = {k: np.where(failed, np.nan, v) for k, v in summary.items()}
+    max_rut = np.broadcast_to(np.reshape(values.segment("max_rut_depth"), (-1, S)), (V, S))
+    clearance = _per_variant(model.clearance(values), V)
+    rut_blocked = _first(max_rut >= clearance[:, None]) if sc.wants_rut else np.full(V, -1)
+    outcome = None
+    if sc.wants_rut:
+        with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+            outcome = rut.cumulative_rut(model.pass_ruts(values, segs), max_rut)
+    return Evaluation(
+        model,
+        values,
+        segs,
+        first,
+        summary,
+        max_rut,
+        clearance,
+        rut_blocked.astype(np.intp),
+        outcome,
+    )
+
+
+# --------------------------------------------------------------------------- one result
+def _opt(v: float) -> float | None:
+    """None for NaN (an undefined quantity), else the float."""
+    return None if np.isnan(v) else float(v)
+
+
+def _profile(ev: Evaluation, name: str, v: int) -> list[Any]:
+    """Segment field ``name`` of variant ``v``, as Python values."""
+    values = ev.values.segment(name)
+    return list((values if values.ndim == 1 else values[v]).tolist())
+
+
+def _segment_results(ev: Evaluation, v: int, count: int) -> list[SegmentResult]:
+    r = ev.segments
+    distance, slope = _profile(ev, "distance", v), _profile(ev, "slope", v)
+    cone = _profile(ev, "cone_index", v)
+    out = []
+    for j in range(count):
+        loaded, unloaded = ev.model.directions(r, v, j)
+        out.append(
+            SegmentResult(
+                index=j + 1,
+                distance=float(distance[j]),
+                slope=float(slope[j]),
+                cone_index=float(cone[j]),
+                log_normal_force=_opt(r.log_normal_force[v, j]),
+                log_tangential_force=float(r.log_tangential_force[v, j]),
+                winch_tension=_opt(r.winch_tension[v, j]),
+                loaded=loaded,
+                unloaded=unloaded,
+            )
+        )
+    return out
+
+
+def _summary(ev: Evaluation, v: int) -> Summary:
+    s = {k: float(a[v]) for k, a in ev.summary.items()}
+    return Summary(
+        turn_weight=s["turn_weight"],
+        turn_time=s["turn_time"],
+        production_mbf_per_hour=s["production_mbf_per_hour"],
+        production_ccf_per_hour=s["production_ccf_per_hour"],
+        cost_per_mbf=_opt(s["cost_per_mbf"]),
+        cost_per_ccf=_opt(s["cost_per_ccf"]),
+        travel_time=s["travel_time"],
+    )
+
+
+def result_of(ev: Evaluation, v: int = 0) -> RunResult:
+    """Variant ``v`` of an evaluation as the typed result (US units).
+
+    A mobility error stops everything: no summary, no rut. Otherwise the production
+    summary, then the rut analysis when every segment gives ``max_rut_depth``: refused as a
+    whole (``rut_exceeds_clearance``) when a limit is not below the clearance, else the rut
+    table and the warnings for inputs outside the rut model's fitted range.
+    """
+    sc = ev.values.scenario
+    S = len(sc.segment)
+    first = int(ev.first_failure[v])
+    common: dict[str, Any] = {"units": "us", "vehicle_kind": sc.kind, "title": sc.title}
+    if first >= 0:
+        error = ev.model.error(ev.segments, ev.values, v, first)
+        segments = _segment_results(ev, v, first)
+        return RunResult(
+            **common, segments=segments, ok=False, summary=None, rut=None, diagnostics=[error]
+        )
+    common["segments"] = _segment_results(ev, v, S)
+    summary = _summary(ev, v)
+    if ev.rut is None:
+        return RunResult(**common, ok=True, summary=summary, rut=None, diagnostics=[])
+    blocked = int(ev.rut_blocked[v])
+    if blocked >= 0:
+        stop = diag.rut_clearance_error(
+            blocked + 1,
+            float(ev.max_rut_depth[v, blocked]),
+            float(ev.clearance[v]),
+            ev.model.tracked,
+        )
+        return RunResult(**common, ok=False, summary=summary, rut=None, diagnostics=[stop])
+    warnings = diag.rut_range_warnings(_profile(ev, "cone_index", v), _profile(ev, "slash", v))
+    table = [
+        RutResult(
+            index=j + 1,
+            passes=int(ev.rut.passes[v, j]),
+            passes_exceed_limit=bool(ev.rut.exceeds_limit[v, j]),
+            end_rut_depth=float(ev.rut.end_depth[v, j]),
+        )
+        for j in range(S)
+    ]
+    return RunResult(**common, ok=True, summary=summary, rut=table, diagnostics=warnings)

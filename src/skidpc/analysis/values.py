@@ -1,0 +1,155 @@
+"""The numbers of a US scenario as the array core takes them, with swept columns.
+
+:class:`ScenarioValues` reads a scenario's fields for a machine model's inputs. Without
+``columns`` a machine or operation field is a Python scalar and a segment field a 1-D
+array over the segments. With ``columns`` (a sweep: field location → one value per
+variant, already in US units) every field gains a leading variant axis: a machine or
+operation field is ``(V, 1)``, a segment field ``(V, S)`` and a gear field ``(V, 1, G)``,
+so one evaluation of the array core serves every variant. SkidPC's "0 means the default"
+rules are applied here, once, for scalars and arrays alike.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+from ..models.logforces import LOG_MODELS
+from ..scenario import (
+    BOGIE_KINDS,
+    DEFAULT_MAX_SPEED,
+    DEFAULT_MIN_SPEED,
+    DEFAULT_SKID_RESISTANCE,
+    DEFAULT_WORKPACE,
+    Scenario,
+)
+
+#: A field location: (section, field, index) with section one of "vehicle", "tires",
+#: "gears", "operation", "segment"; index a 0-based segment or gear, "*" for every
+#: segment, None for a machine or operation field.
+Location = tuple[str, str, int | str | None]
+
+
+def require_us(sc: Scenario, what: str = "the analysis") -> Scenario:
+    """``sc`` if it is in US units; TypeError otherwise (internals take US inputs only)."""
+    if sc.units != "us":
+        raise TypeError(
+            f"{what} takes a scenario in US units, got units = {sc.units!r}; "
+            "pass scenario.to_us(), or call skidpc.run(scenario), which converts"
+        )
+    return sc
+
+
+def _or_default(value: Any, default: float) -> Any:
+    """SkidPC's rule "absent or 0 means the default", for a scalar or an array."""
+    if isinstance(value, np.ndarray):
+        return np.where(value == 0, default, value)
+    return value or default
+
+
+@dataclass
+class ScenarioValues:
+    """Fields of a US scenario, with optional swept columns (see the module docstring)."""
+
+    scenario: Scenario
+    columns: Mapping[Location, npt.NDArray[Any]] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        require_us(self.scenario)
+        sizes = {len(v) for v in self.columns.values()}
+        if len(sizes) > 1:
+            raise ValueError(f"swept columns must have one length, got {sorted(sizes)}")
+        self.variants: int | None = sizes.pop() if sizes else None
+
+    # ---- raw fields
+    def _table(self, section: str) -> Any:
+        if section == "tires":
+            return getattr(self.scenario.vehicle, "tires")  # noqa: B009 - wheeled only
+        return getattr(self.scenario, section)
+
+    def scalar(self, section: str, name: str) -> Any:
+        """A machine or operation field: a scalar, or ``(V, 1)`` when swept."""
+        col = self.columns.get((section, name, None))
+        if col is not None:
+            return col[:, None]
+        return getattr(self._table(section), name)
+
+    def at(self, section: str, name: str, v: int) -> float:
+        """A machine or operation field of variant ``v`` as a float."""
+        value = self.scalar(section, name)
+        return float(value[v, 0] if isinstance(value, np.ndarray) else value)
+
+    def segment(self, name: str) -> npt.NDArray[Any]:
+        """A segment field over the segments: ``(S,)``, or ``(V, S)`` in a sweep (an absent
+        optional value, such as ``max_rut_depth``, is NaN)."""
+        values = [getattr(s, name) for s in self.scenario.segment]
+        base = np.array([np.nan if v is None else v for v in values])
+        if self.variants is None:
+            return base
+        out = np.broadcast_to(base, (self.variants, base.size)).copy()
+        for (section, key, index), col in self.columns.items():
+            if section == "segment" and key == name:
+                if index == "*":
+                    out[:] = col[:, None]
+                else:
+                    out[:, int(index)] = col  # type: ignore[arg-type]
+        return out
+
+    def gears(self, name: str) -> npt.NDArray[np.float64]:
+        """A gear field over the gears: ``(G,)``, or ``(V, 1, G)`` in a sweep."""
+        gears = getattr(self.scenario.vehicle, "gears", [])
+        base = np.array([getattr(g, name) for g in gears], dtype=float)
+        if self.variants is None:
+            return base
+        out = np.broadcast_to(base, (self.variants, base.size)).copy()
+        for (section, key, index), col in self.columns.items():
+            if section == "gears" and key == name:
+                out[:, int(index)] = col  # type: ignore[arg-type]
+        return out[:, None, :]
+
+    # ---- derived, shared by every machine model
+    @property
+    def is_bogie(self) -> bool:
+        return self.scenario.kind in BOGIE_KINDS
+
+    def min_speed(self) -> Any:
+        """Lowest usable speed with SkidPC's default [mph]."""
+        return _or_default(self.scalar("vehicle", "min_speed"), DEFAULT_MIN_SPEED)
+
+    def max_speed(self) -> Any:
+        """Speed cap with SkidPC's default [mph]."""
+        return _or_default(self.scalar("vehicle", "max_speed"), DEFAULT_MAX_SPEED)
+
+    def log_model(self) -> Any:
+        """Code of the log model (index into ``LOG_MODELS``): fully suspended, the arch
+        model (forwarder and clambunk always, A-8; otherwise ``arch``) or ground skidding."""
+        full = self.scenario.suspension == "full"
+        arch = np.logical_or(self.is_bogie, self.scalar("operation", "arch"))
+        code = np.where(full, LOG_MODELS.index("full"), np.where(arch, 0, 1))
+        return code if self.variants is not None else int(code)
+
+    def load_and_profile(self) -> dict[str, Any]:
+        """The operation and profile inputs every machine model takes."""
+        log_length = self.scalar("operation", "log_length")
+        return {
+            "turn_weight": self.scalar("operation", "turn_weight"),
+            "log_length": 0.0 if log_length is None else log_length,
+            "butt_first": self.scalar("operation", "butt_first"),
+            "log_model": self.log_model(),
+            "skid_resistance": _or_default(
+                self.scalar("operation", "skid_resistance"), DEFAULT_SKID_RESISTANCE
+            ),
+            "workpace": _or_default(self.scalar("operation", "workpace"), DEFAULT_WORKPACE),
+            "distance": self.segment("distance"),
+            "slope": self.segment("slope"),
+            "cone_index": self.segment("cone_index"),
+        }
+
+    def operation(self, name: str) -> Any:
+        """An operation field for the production summary: scalar or ``(V,)``."""
+        value = self.scalar("operation", name)
+        return value[:, 0] if isinstance(value, np.ndarray) else value
