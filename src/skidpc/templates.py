@@ -8,6 +8,7 @@ from typing import Any
 from pydantic import BaseModel
 
 from .scenario import (
+    FIELD_QUANTITIES,
     FIELD_UNITS,
     ClambunkSkidder,
     Forwarder,
@@ -151,12 +152,8 @@ def _doc(model: type[BaseModel], name: str, system: UnitSystem, section: str) ->
     text = info.description or ""
     if "[" in text:  # "… [in | cm]" → the chosen system's unit
         text = text[: text.index("[")].rstrip()
-    kind = FIELD_UNITS.get((section, name))
-    unit = (
-        f" [{label(kind, system)}]"
-        if kind
-        else (" [%]" if name in {"driveline_efficiency", "workpace", "delay", "slope"} else "")
-    )
+    kind = FIELD_QUANTITIES.get((section, name))
+    unit = f" [{label(kind, system)}]" if kind else ""
     required = info.is_required()
     default = "" if required else f"; default {_value(info.default)}"
     return f"{'required' if required else 'optional'}{default}{unit}" + (

@@ -1,0 +1,106 @@
+"""The scenario file: schema (pydantic), loading TOML/JSON, validation and units.
+
+A scenario is validated in the units it is written in, then converted once to the seed's
+US units with :meth:`Scenario.to_us`. The modules, by job:
+
+* :mod:`.schema` — the pydantic models, their rules and each field's unit (declared once)
+* :mod:`.rules` — the cross-field rules, for scalars and NumPy arrays alike
+* :mod:`.files` — reading TOML/JSON, catalogue presets
+* :mod:`.validate` — plain data → :class:`Scenario` (:func:`validate_scenario`)
+* :mod:`.errors` — :class:`ScenarioError` and the wording of its lines
+* :mod:`.convert` — unit conversion of data trees
+* :mod:`.paths` — field paths (``segment[2].cone_index``) and :meth:`Scenario.replace`
+* :mod:`.variants` — which of many variants are invalid, as NumPy arrays
+"""
+
+from __future__ import annotations
+
+from .convert import _convert_tree, convert_tree, scenario_in_units, vehicle_from_us
+from .errors import ScenarioError, describe_error, format_path
+from .files import apply_preset, load_scenario, parse_text, read_raw
+from .paths import FieldPath, parse_path
+from .rules import (
+    DEFAULT_MAX_SPEED,
+    DEFAULT_MIN_SPEED,
+    DEFAULT_SKID_RESISTANCE,
+    DEFAULT_WORKPACE,
+)
+from .schema import (
+    BOGIE_KINDS,
+    FIELD_QUANTITIES,
+    FIELD_UNITS,
+    TRACKED_KINDS,
+    TRACKED_ONLY_FIELDS,
+    VEHICLE_KINDS,
+    VEHICLE_MODELS,
+    WHEELED_KINDS,
+    WHEELED_ONLY_FIELDS,
+    ClambunkSkidder,
+    Forwarder,
+    Gear,
+    NonNegative,
+    Operation,
+    Percent,
+    Positive,
+    RubberTiredSkidder,
+    Scenario,
+    Segment,
+    StrictModel,
+    Tires,
+    TrackedSkidder,
+    Vehicle,
+    VehicleCommon,
+    WheeledVehicle,
+    quantity,
+)
+from .validate import scenario_json_schema, validate_scenario
+from .variants import invalid_variants
+
+__all__ = [
+    "BOGIE_KINDS",
+    "DEFAULT_MAX_SPEED",
+    "DEFAULT_MIN_SPEED",
+    "DEFAULT_SKID_RESISTANCE",
+    "DEFAULT_WORKPACE",
+    "FIELD_QUANTITIES",
+    "FIELD_UNITS",
+    "TRACKED_KINDS",
+    "TRACKED_ONLY_FIELDS",
+    "VEHICLE_KINDS",
+    "VEHICLE_MODELS",
+    "WHEELED_KINDS",
+    "WHEELED_ONLY_FIELDS",
+    "ClambunkSkidder",
+    "FieldPath",
+    "Forwarder",
+    "Gear",
+    "NonNegative",
+    "Operation",
+    "Percent",
+    "Positive",
+    "RubberTiredSkidder",
+    "Scenario",
+    "ScenarioError",
+    "Segment",
+    "StrictModel",
+    "Tires",
+    "TrackedSkidder",
+    "Vehicle",
+    "VehicleCommon",
+    "WheeledVehicle",
+    "_convert_tree",
+    "apply_preset",
+    "convert_tree",
+    "describe_error",
+    "format_path",
+    "invalid_variants",
+    "load_scenario",
+    "parse_path",
+    "parse_text",
+    "quantity",
+    "read_raw",
+    "scenario_in_units",
+    "scenario_json_schema",
+    "validate_scenario",
+    "vehicle_from_us",
+]

@@ -1,0 +1,80 @@
+"""Unit conversion of scenario data trees (plain dicts), field by field.
+
+Each field's unit kind comes from :data:`FIELD_UNITS`, derived from the schema's
+declarations; fields without a convertible unit (percentages, minutes, $/hr) are copied.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from typing import TYPE_CHECKING, Any
+
+from ..units import UnitSystem, input_from_us, input_to_us
+from .schema import FIELD_UNITS
+
+if TYPE_CHECKING:
+    from .schema import Scenario
+
+Converter = Callable[[float, str], float]
+
+
+def _convert_table(section: str, table: Mapping[str, Any], convert: Converter) -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    for key, value in table.items():
+        kind = FIELD_UNITS.get((section, key))
+        if kind is not None and isinstance(value, int | float) and not isinstance(value, bool):
+            out[key] = convert(float(value), kind)
+        elif key == "tires" and isinstance(value, Mapping):
+            out[key] = _convert_table("tires", value, convert)
+        elif key == "gears" and isinstance(value, list):
+            out[key] = [
+                _convert_table("gears", g, convert) if isinstance(g, Mapping) else g for g in value
+            ]
+        else:
+            out[key] = value
+    return out
+
+
+def _convert_vehicle(vehicle: Mapping[str, Any], convert: Converter) -> dict[str, Any]:
+    return _convert_table("vehicle", vehicle, convert)
+
+
+def convert_tree(data: dict[str, Any], system: UnitSystem) -> dict[str, Any]:
+    """Scenario data written in ``system`` → the same data in US units."""
+
+    def to_us(value: float, kind: str) -> float:
+        return input_to_us(value, kind, system)
+
+    return _convert_scenario(data, to_us, "us")
+
+
+#: The former private name, kept for callers.
+_convert_tree = convert_tree
+
+
+def _convert_scenario(data: dict[str, Any], convert: Converter, units: str) -> dict[str, Any]:
+    return {
+        **data,
+        "units": units,
+        "vehicle": _convert_vehicle(data["vehicle"], convert),
+        "operation": _convert_table("operation", data["operation"], convert),
+        "segment": [_convert_table("segment", s, convert) for s in data["segment"]],
+    }
+
+
+def vehicle_from_us(vehicle: Mapping[str, Any], system: UnitSystem) -> dict[str, Any]:
+    """A ``[vehicle]`` table written in US units, in ``system`` (catalogue machines)."""
+    if system == "us":
+        return dict(vehicle)
+    return _convert_vehicle(vehicle, lambda v, kind: input_from_us(v, kind, system))
+
+
+def scenario_in_units(sc: Scenario, system: UnitSystem) -> dict[str, Any]:
+    """The scenario's data (defaults filled in) written in ``system``."""
+    data = sc.model_dump(exclude_none=True)
+    if sc.units == system:
+        return data
+    us = data if sc.units == "us" else convert_tree(data, sc.units)
+    if system == "us":
+        return us
+    return _convert_scenario(us, lambda v, kind: input_from_us(v, kind, system), system)

@@ -1,0 +1,103 @@
+"""Reading scenario files: TOML/JSON text, files, and catalogue presets merged in."""
+
+from __future__ import annotations
+
+import json
+import tomllib
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any, Literal
+
+from .convert import vehicle_from_us
+from .errors import ScenarioError
+from .schema import Scenario
+from .validate import validate_scenario
+
+
+def parse_text(text: str, fmt: Literal["toml", "json"], source: str = "scenario") -> Any:
+    """Parse scenario text; raise :class:`ScenarioError` with the parser's position."""
+    try:
+        if fmt == "json":
+            return json.loads(text)
+        return tomllib.loads(text)
+    except json.JSONDecodeError as exc:
+        raise ScenarioError(
+            source, [f"not valid JSON: {exc.msg} (line {exc.lineno}, column {exc.colno})"]
+        ) from None
+    except tomllib.TOMLDecodeError as exc:
+        raise ScenarioError(source, [f"not valid TOML: {exc}"]) from None
+
+
+def read_raw(path: Path) -> Any:
+    """Read a .toml or .json file into plain data; raise :class:`ScenarioError`."""
+    source = str(path)
+    if not path.exists():
+        raise ScenarioError(source, ["file not found"])
+    if path.is_dir():
+        raise ScenarioError(source, ["is a folder, not a scenario file"])
+    try:
+        text = path.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ScenarioError(source, [f"cannot be read as UTF-8 text: {exc}"]) from None
+    suffix = path.suffix.lower()
+    if suffix == ".json":
+        return parse_text(text, "json", source)
+    if suffix == ".toml":
+        return parse_text(text, "toml", source)
+    # Unknown extension: try TOML, then JSON.
+    try:
+        return parse_text(text, "toml", source)
+    except ScenarioError:
+        try:
+            return parse_text(text, "json", source)
+        except ScenarioError:
+            raise ScenarioError(
+                source, ["neither TOML nor JSON (use a .toml or .json file)"]
+            ) from None
+
+
+def load_scenario(path: str | Path, preset_resolver: Any = None) -> Scenario:
+    """Read and validate a scenario file (TOML or JSON), in the file's own units.
+
+    ``preset_resolver(name) -> dict`` supplies the catalogue machine a ``vehicle.preset``
+    names; its fields are overridden by the file's.
+    """
+    raw = read_raw(Path(path))
+    if preset_resolver is not None:
+        raw = apply_preset(raw, preset_resolver, str(path))
+    return validate_scenario(raw, str(path))
+
+
+def apply_preset(raw: Any, resolver: Any, source: str) -> Any:
+    """Merge the catalogue machine named by ``vehicle.preset`` under the file's fields."""
+    if not isinstance(raw, Mapping) or not isinstance(raw.get("vehicle"), Mapping):
+        return raw
+    name = raw["vehicle"].get("preset")
+    if name is None:
+        return raw
+    if not isinstance(name, str):
+        raise ScenarioError(source, [f"vehicle.preset = {name!r}: wrong type; give a name"])
+    base = resolver(name)
+    if base is None:
+        raise ScenarioError(
+            source,
+            [
+                f"vehicle.preset = {name!r}: no catalogue machine of that name "
+                "(see 'skidpc vehicles')"
+            ],
+        )
+    units = raw.get("units", "us")
+    if units == "si":  # catalogue machines are written in US units
+        base = vehicle_from_us(base, "si")
+    merged = _deep_merge(base, dict(raw["vehicle"]))
+    return {**raw, "vehicle": merged}
+
+
+def _deep_merge(base: Mapping[str, Any], over: Mapping[str, Any]) -> dict[str, Any]:
+    out = dict(base)
+    for k, v in over.items():
+        if isinstance(v, Mapping) and isinstance(out.get(k), Mapping):
+            out[k] = _deep_merge(out[k], v)
+        else:
+            out[k] = v
+    return out

@@ -1,0 +1,413 @@
+"""The scenario's pydantic models and their rules; each field's unit is declared once.
+
+A scenario is validated in the units it is written in (every range rule is unit-free:
+signs, order, ratios), then converted once to the seed's US units with
+:meth:`Scenario.to_us`. The field names are the contract of ``scenario-format.md``.
+A numeric field with a unit is declared with :func:`quantity`, which writes the unit
+kind into the JSON Schema (``x-unit``) and the ``[US | SI]`` suffix of its description;
+:data:`FIELD_UNITS` is derived from those declarations.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Annotated, Any, Literal, Self
+
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic_core import PydanticUndefined
+
+from ..units import INPUT_UNITS, UNIT_LABELS
+from . import rules
+from .rules import (
+    DEFAULT_MAX_SPEED,
+    DEFAULT_MIN_SPEED,
+    DEFAULT_SKID_RESISTANCE,
+    DEFAULT_WORKPACE,
+)
+
+__all__ = [
+    "DEFAULT_MAX_SPEED",
+    "DEFAULT_MIN_SPEED",
+    "DEFAULT_SKID_RESISTANCE",
+    "DEFAULT_WORKPACE",
+]
+
+WHEELED_KINDS = ("rubber_tired_skidder", "forwarder", "clambunk_skidder")
+TRACKED_KINDS = ("tracked_skidder",)
+VEHICLE_KINDS = TRACKED_KINDS + WHEELED_KINDS
+BOGIE_KINDS = ("forwarder", "clambunk_skidder")
+
+Positive = Annotated[float, Field(gt=0)]
+NonNegative = Annotated[float, Field(ge=0)]
+Percent = Annotated[float, Field(gt=0, le=100)]
+
+#: The JSON Schema key that names a field's unit kind (a key of ``UNIT_LABELS``).
+UNIT_KEY = "x-unit"
+
+
+def unit_suffix(kind: str) -> str:
+    """``"[lb | kg]"`` for a kind whose unit changes with the system, else ``"[%]"``."""
+    us, si = UNIT_LABELS[kind]
+    return f"[{us}]" if us == si else f"[{us} | {si}]"
+
+
+def quantity(kind: str, description: str | None = None, default: Any = PydanticUndefined) -> Any:
+    """A ``Field`` of unit ``kind`` (a key of :data:`skidpc.units.UNIT_LABELS`).
+
+    The one place a field's unit is declared: the description gets the ``[US | SI]``
+    suffix, the JSON Schema the ``x-unit`` key, and :data:`FIELD_UNITS` the kind.
+    """
+    if kind not in UNIT_LABELS:
+        raise KeyError(f"unknown unit kind {kind!r}")
+    text = None if description is None else f"{description} {unit_suffix(kind)}"
+    return Field(default, description=text, json_schema_extra={UNIT_KEY: kind})
+
+
+class StrictModel(BaseModel):
+    """Base of every scenario table: no unknown fields, no NaN/inf, no silent coercion."""
+
+    model_config = ConfigDict(extra="forbid", strict=True, allow_inf_nan=False, frozen=True)
+
+    def model_copy(self, *, update: Mapping[str, Any] | None = None, deep: bool = False) -> Self:
+        """A copy; with ``update``, validated again (raises :class:`ScenarioError`).
+
+        pydantic's ``model_copy(update=...)`` skips validation; a scenario table must
+        never hold a value a file could not. For a whole scenario use
+        :meth:`Scenario.replace`, which takes paths such as ``segment[2].cone_index``.
+        """
+        if not update:
+            return super().model_copy(deep=deep)
+        from .validate import validate_table
+
+        data = {**self.model_dump(exclude_none=True), **_plain(update)}
+        return validate_table(type(self), data)
+
+
+def _plain(value: Any) -> Any:
+    """Models inside ``value`` as plain data (for re-validation)."""
+    if isinstance(value, BaseModel):
+        return value.model_dump(exclude_none=True)
+    if isinstance(value, Mapping):
+        return {k: _plain(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [_plain(v) for v in value]
+    return value
+
+
+# --------------------------------------------------------------------------- vehicle
+class VehicleCommon(StrictModel):
+    preset: str | None = Field(None, description="catalogue machine the fields override")
+    weight: Positive = quantity("weight", "empty machine weight")
+    engine_power: Positive = quantity("power", "flywheel power")
+    driveline_efficiency: Percent = quantity("percent", "percent of flywheel power delivered")
+    cg_x: float = quantity(
+        "machine_length", "centre of gravity behind the front axle / track front"
+    )
+    cg_height: NonNegative = quantity("machine_length", "centre of gravity height")
+    hitch_x: float = quantity("machine_length", "lead point / load centre position")
+    hitch_height: NonNegative = quantity("machine_length", "lead point height")
+    min_speed: NonNegative | None = quantity(
+        "speed", "lowest usable speed; absent or 0: 1.5 mph (2.414 km/h)", None
+    )
+    max_speed: NonNegative | None = quantity(
+        "speed", "speed cap; absent or 0: 18 mph (28.97 km/h)", None
+    )
+
+    @property
+    def effective_min_speed(self) -> float:
+        """min_speed with SkidPC's default, in US units (call on ``Scenario.to_us()``)."""
+        return self.min_speed or DEFAULT_MIN_SPEED
+
+    @property
+    def effective_max_speed(self) -> float:
+        """max_speed with SkidPC's default, in US units (call on ``Scenario.to_us()``)."""
+        return self.max_speed or DEFAULT_MAX_SPEED
+
+
+class Tires(StrictModel):
+    diameter: Positive = quantity("machine_length", "overall tire diameter")
+    width: Positive = quantity("machine_length", "section width")
+    rim_diameter: Positive = quantity("machine_length", "rim diameter")
+    ply_rating: Positive = Field(description="ply rating [-]")
+    front_inflation: Positive = quantity("pressure", "front tire inflation pressure")
+    rear_inflation: Positive = quantity("pressure", "rear tire inflation pressure")
+
+    @model_validator(mode="after")
+    def _rim_inside_tire(self) -> Tires:
+        if not rules.rim_inside_tire(self.rim_diameter, self.diameter):
+            raise ValueError(
+                f"rim_diameter ({self.rim_diameter:g}) must be smaller than the tire "
+                f"diameter ({self.diameter:g})"
+            )
+        return self
+
+
+class WheeledVehicle(VehicleCommon):
+    wheelbase: Positive = quantity("machine_length", "front axle to rear axle or bogie centre")
+    ballast_per_front_wheel: NonNegative = quantity("weight", "ballast per front wheel", 0.0)
+    tires: Tires
+
+
+class RubberTiredSkidder(WheeledVehicle):
+    kind: Literal["rubber_tired_skidder"]
+
+
+class Forwarder(WheeledVehicle):
+    kind: Literal["forwarder"]
+
+
+class ClambunkSkidder(WheeledVehicle):
+    kind: Literal["clambunk_skidder"]
+
+
+class Gear(StrictModel):
+    speed: Positive = quantity("speed", "gear speed")
+    drawbar_pull: Positive = quantity("weight", "drawbar pull at that speed")
+
+
+class TrackedSkidder(VehicleCommon):
+    kind: Literal["tracked_skidder"]
+    driveline_efficiency: Percent | None = quantity(  # type: ignore[assignment]
+        "percent",
+        "percent of flywheel power delivered; not used by the crawler "
+        "model, whose drawbar-pull curve carries the power (B-11)",
+        None,
+    )
+    track_length: Positive = quantity("machine_length", "length of track on the ground")
+    track_width: Positive = quantity("machine_length", "track shoe width")
+    grouser_height: Positive = quantity("machine_length", "grouser height")
+    shoe_area: Positive = quantity("area", "ground area of one shoe")
+    track_rollers: Annotated[int, Field(ge=0)] = Field(0, description="rollers per side (rigid)")
+    road_wheels: Annotated[int, Field(ge=0)] = Field(
+        0, description="road wheels per side (flexible)"
+    )
+    road_wheel_diameter: Positive | None = quantity(
+        "machine_length", "track roller / road wheel diameter, needed for rut depth", None
+    )
+    track_type: Literal["rigid", "flexible"] = "rigid"
+    min_clearance: Positive = quantity("machine_length", "minimum ground clearance")
+    powershift: bool = False
+    compaction_resistance_factor: Positive = 1.0
+    gears: list[Gear] = Field(min_length=1, max_length=6, description="lowest gear first")
+
+    @model_validator(mode="after")
+    def _track_layout(self) -> TrackedSkidder:
+        if not rules.rigid_track_ok(self.track_type, self.track_rollers):
+            raise ValueError("a rigid track needs track_rollers >= 1")
+        if not rules.flexible_track_ok(self.track_type, self.road_wheels):
+            raise ValueError("a flexible track needs road_wheels >= 1")
+        speeds = [g.speed for g in self.gears]
+        pulls = [g.drawbar_pull for g in self.gears]
+        if not rules.rising(speeds):
+            raise ValueError(f"gear speeds must rise from the lowest gear; got {speeds}")
+        if not rules.falling(pulls):
+            raise ValueError(f"gear drawbar pulls must fall from the lowest gear; got {pulls}")
+        return self
+
+
+Vehicle = Annotated[
+    RubberTiredSkidder | Forwarder | ClambunkSkidder | TrackedSkidder, Field(discriminator="kind")
+]
+
+VEHICLE_MODELS: dict[str, type[VehicleCommon]] = {
+    "rubber_tired_skidder": RubberTiredSkidder,
+    "forwarder": Forwarder,
+    "clambunk_skidder": ClambunkSkidder,
+    "tracked_skidder": TrackedSkidder,
+}
+
+WHEELED_ONLY_FIELDS = frozenset({"wheelbase", "ballast_per_front_wheel", "tires"})
+TRACKED_ONLY_FIELDS = (
+    frozenset(TrackedSkidder.model_fields) - frozenset(VehicleCommon.model_fields) - {"kind"}
+)
+
+
+# --------------------------------------------------------------------------- operation
+class Operation(StrictModel):
+    turn_weight: NonNegative = quantity("weight", "weight of the logs of one turn")
+    log_length: Positive | None = quantity("trail_length", "tree/log length", None)
+    butt_first: bool = True
+    arch: bool = False
+    skid_resistance: NonNegative = DEFAULT_SKID_RESISTANCE
+    suspension: Literal["dragged", "full"] | None = Field(
+        None, description='"dragged" or "full"; default "full" for a forwarder'
+    )
+    workpace: Annotated[float, Field(ge=0, le=100)] = quantity("percent", default=DEFAULT_WORKPACE)
+    terminal_time: NonNegative = quantity("time", "minutes per turn not travelling")
+    delay: Annotated[float, Field(ge=0, lt=100)] = quantity("percent", default=0.0)
+    operating_cost: NonNegative = quantity("cost", "machine and operator cost")
+    weight_per_mbf: Positive = quantity("weight", "log weight of 1000 board feet")
+    weight_per_ccf: Positive = quantity("weight", "log weight of 100 cubic feet")
+
+    @property
+    def effective_workpace(self) -> float:
+        return self.workpace or DEFAULT_WORKPACE
+
+    @property
+    def effective_skid_resistance(self) -> float:
+        return self.skid_resistance or DEFAULT_SKID_RESISTANCE
+
+
+class Segment(StrictModel):
+    distance: Positive = quantity("trail_length", "slope distance")
+    slope: Annotated[float, Field(ge=-100, le=100)] = quantity(
+        "percent", "percent, + adverse in the loaded direction"
+    )
+    cone_index: Positive = quantity("pressure", "rating cone index")
+    soil: Literal["fine", "coarse"] = "fine"
+    traffic: Literal["single", "multiple"] = "single"
+    slash: NonNegative = quantity("slash", "slash on the trail", 0.0)
+    max_rut_depth: Positive | None = quantity("machine_length", "largest acceptable rut", None)
+
+
+class Scenario(StrictModel):
+    units: Literal["us", "si"] = "us"
+    title: str = ""
+    vehicle: Vehicle
+    operation: Operation
+    segment: list[Segment] = Field(min_length=1)
+
+    # ---- derived, unit-free facts
+    @property
+    def kind(self) -> str:
+        return self.vehicle.kind
+
+    @property
+    def is_tracked(self) -> bool:
+        return self.vehicle.kind in TRACKED_KINDS
+
+    @property
+    def suspension(self) -> Literal["dragged", "full"]:
+        if self.operation.suspension is not None:
+            return self.operation.suspension
+        return "full" if self.vehicle.kind == "forwarder" else "dragged"
+
+    @property
+    def uses_arch_model(self) -> bool:
+        """Dragged logs on the arch model: forwarder/clambunk always (A-8), else ``arch``."""
+        if self.suspension == "full":
+            return False
+        return self.vehicle.kind in BOGIE_KINDS or self.operation.arch
+
+    @property
+    def wants_rut(self) -> bool:
+        return all(s.max_rut_depth is not None for s in self.segment)
+
+    @model_validator(mode="after")
+    def _cross_checks(self) -> Scenario:
+        op = self.operation
+        v = self.vehicle
+        if not rules.speeds_ordered(v.min_speed or 0.0, v.max_speed or 0.0, self.units):
+            low, high = rules.speed_limits(v.min_speed or 0.0, v.max_speed or 0.0, self.units)
+            raise ValueError(
+                f"vehicle: min_speed ({float(low):g}) must be below max_speed "
+                f"({float(high):g}) after the defaults (absent or 0 means the default)"
+            )
+        if self.suspension == "dragged" and op.log_length is None:
+            raise ValueError("operation.log_length is required when the logs are dragged")
+        if (
+            self.uses_arch_model
+            and op.log_length is not None
+            and not rules.arch_fits(
+                v.hitch_height, op.log_length, self.units, tracked=self.is_tracked
+            )
+        ):
+            offset, H, x = rules.arch_terms(
+                v.hitch_height, op.log_length, self.units, tracked=self.is_tracked
+            )
+            raise ValueError(
+                f"operation.log_length ({op.log_length:g}) is too short for the hitch height "
+                f"({v.hitch_height:g}): the arch log model needs |H| < x with "
+                f"H = hitch height - {offset} ft = {H:.3f} ft and x = 0.8·log length - 1 ft "
+                f"= {x:.3f} ft"
+            )
+        if isinstance(v, TrackedSkidder) and self.wants_rut and v.road_wheel_diameter is None:
+            raise ValueError("vehicle.road_wheel_diameter is required for the tracked rut depth")
+        return self
+
+    # ---- units
+    def to_us(self) -> Scenario:
+        """The same scenario with every number in the seed's US customary units.
+
+        Raises :class:`ScenarioError` (with the field's path) if a value valid in the
+        file's units is not once converted (e.g. an SI weight that overflows in lb).
+        """
+        if self.units == "us":
+            return self
+        from .validate import us_form
+
+        return us_form(self)
+
+    # ---- changes
+    def replace(self, changes: Mapping[str, Any]) -> Scenario:
+        """A new, fully validated scenario with ``changes`` applied (same units as self).
+
+        ``changes`` maps paths to values in this scenario's units: ``title``,
+        ``operation.turn_weight``, ``vehicle.weight``, ``vehicle.tires.diameter``,
+        ``vehicle.gears[2].speed`` (gears from 1), ``segment[2].cone_index`` (segments
+        from 1, as in error messages), ``segment[*].cone_index`` (every segment). A value
+        ``None`` removes the field (its default applies). NumPy scalars are taken as the
+        equivalent Python values; an integral float is taken as an int for an int field.
+        The new data goes through :func:`validate_scenario`, as a file does: a bad value
+        raises :class:`ScenarioError` with the line a file with that value would give; an
+        unknown path or an index out of range raises it naming the path.
+        """
+        from .paths import apply_changes
+        from .validate import validate_scenario
+
+        data = apply_changes(self, changes)
+        return validate_scenario(data, "replace")
+
+    def model_copy(self, *, update: Mapping[str, Any] | None = None, deep: bool = False) -> Self:
+        """A copy; with ``update`` (top-level fields), validated as a file is.
+
+        Prefer :meth:`replace`, which takes paths such as ``segment[2].cone_index``.
+        """
+        if not update:
+            return super().model_copy(deep=deep)
+        from .validate import validate_scenario
+
+        data = {**self.model_dump(exclude_none=True), **_plain(update)}
+        new = validate_scenario(data, "model_copy")
+        assert isinstance(new, type(self))
+        return new
+
+
+SECTION_MODELS: dict[str, type[StrictModel]] = {
+    "": Scenario,
+    "tires": Tires,
+    "gears": Gear,
+    "operation": Operation,
+    "segment": Segment,
+}
+
+
+def _unit_kinds() -> dict[tuple[str, str], str]:
+    """(section, field) → unit kind, read from the :func:`quantity` declarations."""
+    out: dict[tuple[str, str], str] = {}
+    tables: list[tuple[str, type[BaseModel]]] = [
+        ("vehicle", VehicleCommon),
+        ("vehicle", WheeledVehicle),
+        ("tires", Tires),
+        ("vehicle", TrackedSkidder),
+        ("gears", Gear),
+        ("operation", Operation),
+        ("segment", Segment),
+    ]
+    for section, model in tables:
+        for name, info in model.model_fields.items():
+            extra = info.json_schema_extra
+            if isinstance(extra, dict) and isinstance(extra.get(UNIT_KEY), str):
+                out.setdefault((section, name), str(extra[UNIT_KEY]))
+    return out
+
+
+#: Unit kind of every scenario field that has one, converted or not (``%``, ``min``,
+#: ``$/hr`` included): (section, field) → a key of :data:`skidpc.units.UNIT_LABELS`.
+FIELD_QUANTITIES: dict[tuple[str, str], str] = _unit_kinds()
+
+#: Unit kind of every numeric scenario field converted between systems, (section, field)
+#: → kind in :data:`skidpc.units.INPUT_UNITS` (for :func:`skidpc.units.input_to_us`).
+FIELD_UNITS: dict[tuple[str, str], str] = {
+    key: kind for key, kind in FIELD_QUANTITIES.items() if kind in INPUT_UNITS
+}

@@ -1,0 +1,86 @@
+"""Validation: plain data (a parsed file, a replaced scenario) → :class:`Scenario`.
+
+Every way in — a file, the web page, :meth:`Scenario.replace`, ``model_copy`` — goes
+through :func:`validate_scenario`, which raises only :class:`ScenarioError`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any, TypeVar
+
+from pydantic import BaseModel, TypeAdapter, ValidationError
+
+from .convert import convert_tree
+from .errors import ScenarioError, _find_non_finite, describe_error
+from .schema import Scenario
+
+_ADAPTER: TypeAdapter[Scenario] = TypeAdapter(Scenario)
+
+M = TypeVar("M", bound=BaseModel)
+
+#: Added to a problem found only once an SI scenario is converted to US units.
+US_FORM_NOTE = " (once converted to US units)"
+
+
+def _problems(exc: ValidationError, raw: Mapping[str, Any]) -> list[str]:
+    problems: list[str] = []
+    for err in exc.errors():
+        line = describe_error(err, raw)
+        if line not in problems:
+            problems.append(line)
+    return problems
+
+
+def _validate(raw: Any, source: str) -> Scenario:
+    if not isinstance(raw, Mapping):
+        raise ScenarioError(source, ["the scenario must be a table (TOML) or an object (JSON)"])
+    problems = _find_non_finite(raw)
+    if problems:
+        raise ScenarioError(source, problems)
+    try:
+        return _ADAPTER.validate_python(dict(raw))
+    except ValidationError as exc:
+        raise ScenarioError(source, _problems(exc, raw)) from None
+    except (ArithmeticError, ValueError, TypeError) as exc:  # a rule's arithmetic, never seen
+        raise ScenarioError(source, [f"cannot be validated: {exc}"]) from None
+
+
+def us_form(sc: Scenario, source: str = "scenario") -> Scenario:
+    """``sc`` in US units, validated; raise :class:`ScenarioError` naming the field."""
+    if sc.units == "us":
+        return sc
+    try:
+        return _validate(convert_tree(sc.model_dump(), sc.units), source)
+    except ScenarioError as exc:
+        raise ScenarioError(source, [p + US_FORM_NOTE for p in exc.problems]) from None
+
+
+def validate_scenario(raw: Any, source: str = "scenario") -> Scenario:
+    """Validate a parsed scenario (dict) and return it; raise :class:`ScenarioError`.
+
+    An SI scenario must also be valid once converted to US units (the units the models
+    compute in), so a file that loads also runs.
+    """
+    sc = _validate(raw, source)
+    us_form(sc, source)
+    return sc
+
+
+def validate_table(model: type[M], data: Mapping[str, Any], source: str = "model_copy") -> M:
+    """Validate one scenario table (``model_copy(update=...)``); paths are the table's."""
+    problems = _find_non_finite(data)
+    if problems:
+        raise ScenarioError(source, problems)
+    try:
+        return model.model_validate(dict(data))
+    except ValidationError as exc:
+        raise ScenarioError(source, _problems(exc, data)) from None
+
+
+def scenario_json_schema() -> dict[str, Any]:
+    """JSON Schema of the scenario file (exported by ``skidpc schema``)."""
+    schema = _ADAPTER.json_schema()
+    schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
+    schema["title"] = "skidpc scenario"
+    return schema
