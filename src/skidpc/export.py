@@ -9,23 +9,32 @@ import csv
 import io
 from collections.abc import Sequence
 from dataclasses import dataclass
+from functools import cache
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-from openpyxl import Workbook
-from openpyxl.chart import BarChart, LineChart, Reference, ScatterChart, Series
-from openpyxl.styles import Font
-from openpyxl.utils import get_column_letter
-from openpyxl.worksheet.worksheet import Worksheet
 
+from .models.rut import MAX_ROUND_TRIPS
 from .report import grid_rows, summary_rows
 from .results import RunResult
 from .scenario import FIELD_UNITS, Scenario
 from .trail import profile
 from .units import label
 
-BOLD = Font(bold=True)
+if TYPE_CHECKING:  # pragma: no cover
+    from openpyxl.styles import Font
+    from openpyxl.worksheet.worksheet import Worksheet
+
+# openpyxl is imported inside the functions that write workbooks: it takes a while to
+# load and only ``-o FILE.xlsx`` needs it.
+
+
+@cache
+def _bold() -> Font:
+    from openpyxl.styles import Font
+
+    return Font(bold=True)
 
 
 @dataclass(frozen=True)
@@ -98,8 +107,43 @@ def result_csv(result: RunResult, source: str = "") -> str:
     return buf.getvalue()
 
 
+def rut_curve_data(
+    result: RunResult, curves: Sequence[np.ndarray], limits: Sequence[float]
+) -> dict[str, Any]:
+    """The rut curves as the JSON of ``skidpc rut --format json``."""
+    assert result.rut is not None
+    return {
+        "units": result.units,
+        "rut_unit": label("machine_length", result.units),
+        "segments": [
+            {
+                "index": r.index,
+                "max_rut_depth": limits[r.index - 1],
+                "passes": r.passes,
+                "passes_exceed_limit": r.passes_exceed_limit,
+                "rut_depth_after_round_trip": c.tolist(),
+            }
+            for r, c in zip(result.rut, curves, strict=True)
+        ],
+    }
+
+
+def rut_curve_csv(result: RunResult, curves: Sequence[np.ndarray]) -> str:
+    """The rut curves as CSV: one row per round trip, one column per segment."""
+    assert result.rut is not None
+    unit = label("machine_length", result.units)
+    buf = io.StringIO()
+    w = csv.writer(buf)
+    w.writerow(["round_trip"] + [f"segment_{r.index}_rut_{unit}" for r in result.rut])
+    for m in range(MAX_ROUND_TRIPS):
+        w.writerow([m + 1] + [repr(float(c[m])) for c in curves])
+    return buf.getvalue()
+
+
 # ----------------------------------------------------------------------------- xlsx
 def _autosize(ws: Worksheet, minimum: int = 8, maximum: int = 60) -> None:
+    from openpyxl.utils import get_column_letter
+
     widths: dict[int, int] = {}
     for row in ws.iter_rows():
         for cell in row:
@@ -113,7 +157,7 @@ def _autosize(ws: Worksheet, minimum: int = 8, maximum: int = 60) -> None:
 def _header(ws: Worksheet, values: Sequence[Any]) -> None:
     ws.append(list(values))
     for cell in ws[ws.max_row]:
-        cell.font = BOLD
+        cell.font = _bold()
 
 
 def _number_format(decimals: int) -> str:
@@ -178,6 +222,8 @@ def _segments_sheet(ws: Worksheet, result: RunResult) -> None:
 
 def _profile_sheet(ws: Worksheet, result: RunResult) -> None:
     """Trail geometry and speeds by segment, with native charts."""
+    from openpyxl.chart import BarChart, Reference, ScatterChart, Series
+
     u = result.units
     tl, sp = label("trail_length", u), label("speed", u)
     _header(
@@ -247,6 +293,8 @@ def _production_sheet(ws: Worksheet, result: RunResult) -> None:
 
 
 def _rut_sheet(ws: Worksheet, trail: Trail) -> None:
+    from openpyxl.chart import LineChart, Reference
+
     result = trail.result
     unit = label("machine_length", result.units)
     _header(
@@ -265,9 +313,9 @@ def _rut_sheet(ws: Worksheet, trail: Trail) -> None:
         _autosize(ws)
         return
     start = ws.max_row + 2
-    ws.cell(start, 1, "Round trip").font = BOLD
+    ws.cell(start, 1, "Round trip").font = _bold()
     for j, _ in enumerate(trail.rut_curves, start=1):
-        ws.cell(start, 1 + j, f"Segment {j} rut ({unit})").font = BOLD
+        ws.cell(start, 1 + j, f"Segment {j} rut ({unit})").font = _bold()
     for m in range(trail.rut_curves[0].size):
         ws.cell(start + 1 + m, 1, m + 1)
         for j, curve in enumerate(trail.rut_curves, start=1):
@@ -326,7 +374,7 @@ def _unit_sheet(ws: Worksheet, unit: Any) -> None:
                 t.production,
                 t.hours,
                 t.cost,
-                None if t.cost is None else t.cost / t.volume,
+                t.cost_per_unit,
                 t.trail.result.ok,
             ]
         )
@@ -336,13 +384,13 @@ def _unit_sheet(ws: Worksheet, unit: Any) -> None:
             unit.total_volume,
             unit.production,
             unit.total_hours,
-            None if unit.cost_per_unit is None else unit.cost_per_unit * unit.total_volume,
+            unit.total_cost,
             unit.cost_per_unit,
             unit.ok,
         ]
     )
     for cell in ws[ws.max_row]:
-        cell.font = BOLD
+        cell.font = _bold()
     for row in ws.iter_rows(min_row=4, min_col=2, max_col=6):
         for cell in row:
             cell.number_format = "#,##0.00"
@@ -353,6 +401,8 @@ def write_workbook(trails: Sequence[Trail], out: Path, unit: Any = None) -> None
     """One workbook: a summary sheet when there are several trails (and a sale-unit sheet
     for a unit), then per trail the inputs, segment results, profile (with charts),
     production and rut depth."""
+    from openpyxl import Workbook
+
     wb = Workbook()
     first = wb.active
     assert first is not None

@@ -4,15 +4,11 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import matplotlib
+import numpy as np
 
-matplotlib.use("Agg")  # files only; never a window
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-
-from .results import RunResult  # noqa: E402
-from .trail import profile  # noqa: E402
-from .units import label  # noqa: E402
+from .results import RunResult
+from .trail import profile
+from .units import label
 
 FORMATS = (".png", ".svg", ".pdf")
 
@@ -24,7 +20,14 @@ def plot_result(
     rut_limits: list[float] | None = None,
 ) -> None:
     """Draw the elevation profile with loaded and unloaded speeds, slip per segment and,
-    when given, rut depth against round trips per segment with its limit; write ``out``."""
+    when given, rut depth against round trips per segment with its limit; write ``out``.
+
+    matplotlib is imported here, not with the module: it takes a while to load."""
+    import matplotlib
+
+    matplotlib.use("Agg")  # files only; never a window
+    import matplotlib.pyplot as plt
+
     u = result.units
     segs = result.segments
     panels = 3 if rut_curves else 2

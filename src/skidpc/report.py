@@ -2,14 +2,22 @@
 
 from __future__ import annotations
 
-from typing import Any
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, Any
 
 from rich.console import Console, Group
 from rich.table import Table
 from rich.text import Text
 
+from .models.rut import MAX_ROUND_TRIPS
 from .results import RunResult, TrackedDirection
 from .units import UnitSystem, label
+
+if TYPE_CHECKING:  # pragma: no cover
+    import numpy as np
+
+    from .compare import Comparison
+    from .sale_unit import SaleUnitResult
 
 WHEELED_DIRECTION_ROWS: list[tuple[str, str, str, int]] = [
     ("speed", "Speed", "speed", 4),
@@ -123,3 +131,74 @@ def render(result: RunResult, source: str = "") -> Group:
 
 def print_result(result: RunResult, console: Console, source: str = "") -> None:
     console.print(render(result, source))
+
+
+def rut_table_trips(step: int, round_trips: int = MAX_ROUND_TRIPS) -> list[int]:
+    """Round trips shown in the rut-curve table: every ``step`` (0: about 20 rows), plus
+    the first and the last."""
+    every = step or max(1, round_trips // 20)
+    return sorted({1, *range(every, round_trips + 1, every), round_trips})
+
+
+def rut_curve_table(
+    result: RunResult, curves: Sequence[np.ndarray], title: str, step: int = 0
+) -> Table:
+    """Rut depth after each round trip per segment, and the round trips to each limit."""
+    assert result.rut is not None
+    unit = label("machine_length", result.units)
+    table = Table(title=f"Rut depth after each round trip ({unit}) — {title}", title_justify="left")
+    table.add_column("Round trip", justify="right")
+    for r in result.rut:
+        table.add_column(f"Seg {r.index}", justify="right")
+    for m in rut_table_trips(step):
+        table.add_row(str(m), *(f"{c[m - 1]:.4f}" for c in curves))
+    to_limit = [f"> {r.passes}" if r.passes_exceed_limit else str(r.passes) for r in result.rut]
+    table.add_row("trips to limit", *to_limit, style="bold")
+    return table
+
+
+def comparison_table(comparison: Comparison, title: str) -> Table:
+    """Machines side by side, one column each; the best value of a row marked ``*``."""
+    table = Table(title=f"{title}: machines compared (* best)", title_justify="left")
+    table.add_column("Quantity")
+    table.add_column("Unit")
+    for name in comparison.machines:
+        table.add_column(name, justify="right")
+    for row in comparison.rows:
+        cells = []
+        for i, v in enumerate(row.values):
+            text = "—" if v is None else (f"{v:,.0f}" if row.unit == "trips" else f"{v:,.3f}")
+            cells.append(f"[bold green]{text} *[/]" if i in row.best else text)
+        table.add_row(row.quantity, row.unit, *cells)
+    return table
+
+
+def sale_unit_table(unit: SaleUnitResult, title: str) -> Table:
+    """Each trail of a sale unit, then the unit's volume-weighted totals."""
+    vu = unit.volume_unit.upper()
+    table = Table(title=f"Sale unit: {title}", title_justify="left")
+    for col in ("Trail", f"Volume ({vu})", f"{vu}/hr", "Hours", "Cost ($)", f"$/{vu}"):
+        table.add_column(col, justify="left" if col == "Trail" else "right")
+
+    def num(v: float | None, d: int = 2) -> str:
+        return "—" if v is None else f"{v:,.{d}f}"
+
+    for t in unit.trails:
+        table.add_row(
+            t.name,
+            num(t.volume, 1),
+            num(t.production, 3),
+            num(t.hours, 1),
+            num(t.cost, 0),
+            num(t.cost_per_unit),
+        )
+    table.add_row(
+        "Unit (volume-weighted)",
+        num(unit.total_volume, 1),
+        num(unit.production, 3),
+        num(unit.total_hours, 1),
+        num(unit.total_cost, 0),
+        num(unit.cost_per_unit),
+        style="bold",
+    )
+    return table

@@ -59,6 +59,11 @@ class UnitTrailResult:
     hours: float | None
     cost: float | None  # $
 
+    @property
+    def cost_per_unit(self) -> float | None:
+        """$ per unit of volume (MBF or CCF) on this trail."""
+        return None if self.cost is None else self.cost / self.volume
+
 
 @dataclass(frozen=True)
 class SaleUnitResult:
@@ -90,6 +95,12 @@ class SaleUnitResult:
         if any(c is None for c in costs):
             return None
         return sum(c for c in costs if c is not None) / self.total_volume
+
+    @property
+    def total_cost(self) -> float | None:
+        """$ for the whole unit (volume-weighted cost per unit × total volume)."""
+        c = self.cost_per_unit
+        return None if c is None else c * self.total_volume
 
     def to_dict(self) -> dict[str, Any]:
         return {

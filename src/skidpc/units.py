@@ -1,4 +1,4 @@
-"""Units at the edges: one pint registry, conversion of scenario inputs and results.
+"""Units at the edges: one pint registry (built lazily), conversion of inputs and results.
 
 The models compute in SkidPC 2000's US customary units (lb, in, ft, psi, hp, mph,
 tons/acre, minutes). A scenario written in SI is converted once, when it is read,
@@ -9,17 +9,35 @@ and a result is converted once, when it is written. Nothing inside
 from __future__ import annotations
 
 from functools import cache
-from typing import Literal
+from typing import TYPE_CHECKING, Any, Literal
 
-import pint
+if TYPE_CHECKING:  # pragma: no cover
+    import pint
 
 UnitSystem = Literal["us", "si"]
 
-ureg: pint.UnitRegistry = pint.UnitRegistry()
-# pint's ``acre`` is the US survey acre (4046.8726 m²); the notes' slash factor
-# (A-24: 1 t/ha = 0.1 × 4046.8564224 / 907.18474 tons/acre) uses the international acre.
-ureg.define("international_acre = 4046.8564224 * meter ** 2")
-Q_ = ureg.Quantity
+
+@cache
+def registry() -> pint.UnitRegistry:
+    """The pint unit registry, built on first use (importing pint takes a while, and a
+    US scenario never converts anything)."""
+    import pint
+
+    ureg: pint.UnitRegistry = pint.UnitRegistry()
+    # pint's ``acre`` is the US survey acre (4046.8726 m²); the notes' slash factor
+    # (A-24: 1 t/ha = 0.1 × 4046.8564224 / 907.18474 tons/acre) uses the international acre.
+    ureg.define("international_acre = 4046.8564224 * meter ** 2")
+    return ureg
+
+
+def __getattr__(name: str) -> Any:
+    """``ureg`` and ``Q_`` as before, but built only when someone asks for them."""
+    if name == "ureg":
+        return registry()
+    if name == "Q_":
+        return registry().Quantity
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
 
 #: Kinds of quantity, with the unit each takes in a US and in an SI scenario
 #: (inputs) — see ``scenario-format.md``.
@@ -66,9 +84,8 @@ UNIT_LABELS: dict[str, tuple[str, str]] = {
 @cache
 def _factor(source: str, target: str) -> float:
     """Multiplicative factor from ``source`` to ``target`` unit (pint; cached)."""
-    if source == "lbf" and target == "kN":
-        return float(Q_(1.0, "lbf").to("kN").magnitude)
-    return float(Q_(1.0, source).to(target).magnitude)
+    quantity = registry().Quantity
+    return float(quantity(1.0, source).to(target).magnitude)
 
 
 def input_to_us(value: float, kind: str, system: UnitSystem) -> float:

@@ -1,0 +1,5 @@
+"""``python -m skidpc.cli``: the same as the ``skidpc`` command."""
+
+from . import app
+
+app()

@@ -1,0 +1,131 @@
+"""What the commands share: the console, exits and messages, options, reading scenarios.
+
+Only light modules are imported here; each command imports what it needs when it runs.
+"""
+
+from __future__ import annotations
+
+import sys
+from collections.abc import Sequence
+from enum import StrEnum
+from pathlib import Path
+from typing import TYPE_CHECKING, Annotated
+
+import typer
+
+if TYPE_CHECKING:  # pragma: no cover
+    from rich.console import Console
+
+    from ..catalogue import Machine
+    from ..export import Trail
+    from ..scenario import Scenario
+
+EXIT_OK, EXIT_MODEL_ERROR, EXIT_INVALID = 0, 1, 2
+
+#: The catalogue's environment variable, ``skidpc.catalogue.ENV_VAR`` (not imported from
+#: there: the catalogue loads the scenario schema, which ``--help`` does not need).
+CATALOG_ENV_VAR = "SKIDPC_CATALOG"
+
+
+class Units(StrEnum):
+    us = "us"
+    si = "si"
+
+
+class Format(StrEnum):
+    table = "table"
+    json = "json"
+    csv = "csv"
+    xlsx = "xlsx"
+
+
+class ListFormat(StrEnum):
+    table = "table"
+    json = "json"
+
+
+class CatalogueFormat(StrEnum):
+    table = "table"
+    json = "json"
+    markdown = "markdown"
+
+
+class RutFormat(StrEnum):
+    table = "table"
+    json = "json"
+    csv = "csv"
+
+
+class Kind(StrEnum):
+    tracked_skidder = "tracked_skidder"
+    rubber_tired_skidder = "rubber_tired_skidder"
+    forwarder = "forwarder"
+    clambunk_skidder = "clambunk_skidder"
+
+
+CatalogOption = Annotated[
+    list[Path] | None,
+    typer.Option(
+        "--catalog",
+        help=f"Folder of your own catalogue machines (also ${CATALOG_ENV_VAR}).",
+        file_okay=False,
+    ),
+]
+
+
+def console(stderr: bool = False) -> Console:
+    from rich.console import Console
+
+    return Console(
+        stderr=stderr,
+        highlight=False,
+        soft_wrap=False,
+        width=200 if not sys.stdout.isatty() else None,
+    )
+
+
+def fail_invalid(message: str) -> typer.Exit:
+    console(stderr=True).print(message, style="red", markup=False)
+    return typer.Exit(EXIT_INVALID)
+
+
+def emit(text: str, output: Path | None) -> None:
+    if output is None:
+        sys.stdout.write(text)
+        return
+    try:
+        output.write_text(text, encoding="utf-8")
+    except OSError as exc:
+        raise fail_invalid(f"{output}: cannot write ({exc.strerror})") from None
+
+
+def exit_for(trails: Sequence[Trail]) -> typer.Exit:
+    return typer.Exit(EXIT_OK if all(t.result.ok for t in trails) else EXIT_MODEL_ERROR)
+
+
+def load_all(files: list[Path], catalog: list[Path] | None = None) -> list[tuple[Path, Scenario]]:
+    """Validate every file before anything is computed; exit 2 on the first bad one(s)."""
+    from ..catalogue import resolver
+    from ..scenario import ScenarioError, load_scenario
+
+    loaded, problems = [], []
+    presets = resolver(catalog)
+    for f in files:
+        try:
+            loaded.append((f, load_scenario(f, presets)))
+        except ScenarioError as exc:
+            problems.append(exc.report())
+    if problems:
+        raise fail_invalid("\n".join(problems))
+    return loaded
+
+
+def load_machines(catalog: list[Path] | None) -> dict[str, Machine]:
+    """The catalogue (built-in and the user's); exit 2 when a user file is invalid."""
+    from ..catalogue import load_catalogue
+    from ..scenario import ScenarioError
+
+    try:
+        return load_catalogue(catalog)
+    except ScenarioError as exc:
+        raise fail_invalid(exc.report()) from None

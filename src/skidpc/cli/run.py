@@ -1,0 +1,192 @@
+"""``skidpc run``, ``validate``, ``schema`` and ``rut``."""
+
+from __future__ import annotations
+
+import io
+import json
+import sys
+from pathlib import Path
+from typing import TYPE_CHECKING, Annotated, Any
+
+import typer
+
+from .common import (
+    EXIT_MODEL_ERROR,
+    EXIT_OK,
+    CatalogOption,
+    Format,
+    RutFormat,
+    Units,
+    console,
+    emit,
+    exit_for,
+    fail_invalid,
+    load_all,
+)
+
+if TYPE_CHECKING:  # pragma: no cover
+    from ..export import Trail
+    from ..scenario import Scenario
+    from ..units import UnitSystem
+
+
+def _analyse(files: list[tuple[Path, Scenario]], units: Units | None) -> list[Trail]:
+    from ..analysis import rut_curves
+    from ..export import Trail
+
+    trails = []
+    for path, sc in files:
+        result, curves, limits = rut_curves(sc, units.value if units else None)
+        trails.append(Trail(str(path), sc, result, curves, limits))
+    return trails
+
+
+def _write_xlsx(trails: list[Trail], output: Path | None) -> None:
+    from ..export import write_workbook
+
+    if output is None or output.suffix.lower() != ".xlsx":
+        raise fail_invalid("--format xlsx needs -o FILE.xlsx")
+    try:
+        write_workbook(trails, output)
+    except OSError as exc:
+        raise fail_invalid(f"{output}: cannot write ({exc.strerror})") from None
+
+
+def _plot(trail: Trail, out: Path) -> None:
+    from ..plotting import FORMATS, plot_result
+
+    if out.suffix.lower() not in FORMATS:
+        raise fail_invalid(f"--plot {out}: use a .png, .svg or .pdf file name")
+    try:
+        plot_result(trail.result, out, trail.rut_curves, trail.rut_limits)
+    except OSError as exc:
+        raise fail_invalid(f"{out}: cannot write ({exc.strerror})") from None
+
+
+def _print_tables(trails: list[Trail], output: Path | None) -> None:
+    from rich.console import Console
+
+    from ..report import print_result
+
+    out = console() if output is None else Console(file=io.StringIO(), width=200, highlight=False)
+    for t in trails:
+        print_result(t.result, out, t.source)
+    if output is not None:
+        assert isinstance(out.file, io.StringIO)
+        emit(out.file.getvalue(), output)
+
+
+def run_command(
+    files: Annotated[list[Path], typer.Argument(help="Scenario files (.toml or .json).")],
+    units: Annotated[
+        Units | None,
+        typer.Option("--units", help="Units of the output (default: each scenario's own)."),
+    ] = None,
+    fmt: Annotated[
+        Format | None,
+        typer.Option(
+            "--format",
+            help="table, json, csv or xlsx (default: table, or xlsx when -o ends in .xlsx).",
+        ),
+    ] = None,
+    output: Annotated[
+        Path | None,
+        typer.Option("-o", "--output", help="Write to this file instead of the terminal."),
+    ] = None,
+    plot: Annotated[
+        Path | None,
+        typer.Option(
+            "--plot",
+            help="Draw the profile, speeds, slips and rut curves to a "
+            ".png, .svg or .pdf file (one scenario).",
+        ),
+    ] = None,
+    catalog: CatalogOption = None,
+) -> None:
+    """Run scenarios: the results grid per segment, production summary and rut depth.
+
+    Several scenarios with -o book.xlsx make one workbook with a summary sheet."""
+    if fmt is None:
+        fmt = Format.xlsx if output and output.suffix.lower() == ".xlsx" else Format.table
+    if plot is not None and len(files) != 1:
+        raise fail_invalid("--plot draws one scenario; give one file")
+    trails = _analyse(load_all(files, catalog), units)
+    if plot is not None:
+        _plot(trails[0], plot)
+    if fmt is Format.json:
+        data: Any = [t.result.to_dict() for t in trails]
+        text = json.dumps(data[0] if len(data) == 1 else data, indent=2, allow_nan=False)
+        emit(text + "\n", output)
+    elif fmt is Format.csv:
+        from ..export import result_csv
+
+        emit("\n".join(result_csv(t.result, t.source) for t in trails), output)
+    elif fmt is Format.xlsx:
+        _write_xlsx(trails, output)
+    else:
+        _print_tables(trails, output)
+    raise exit_for(trails)
+
+
+def validate_command(
+    files: Annotated[list[Path], typer.Argument(help="Scenario files (.toml or .json).")],
+    catalog: CatalogOption = None,
+) -> None:
+    """Check scenario files without running them (exit 2 when one is invalid)."""
+    scenarios = load_all(files, catalog)
+    out = console()
+    for path, sc in scenarios:
+        out.print(
+            f"{path}: valid {sc.kind} scenario, {len(sc.segment)} segment"
+            f"{'s' if len(sc.segment) != 1 else ''}, {sc.units.upper()} units",
+            markup=False,
+        )
+
+
+def schema_command() -> None:
+    """Print the JSON Schema of the scenario file."""
+    from ..scenario import scenario_json_schema
+
+    sys.stdout.write(json.dumps(scenario_json_schema(), indent=2) + "\n")
+
+
+def rut_command(
+    file: Annotated[
+        Path, typer.Argument(help="Scenario file with max_rut_depth on every segment.")
+    ],
+    units: Annotated[Units | None, typer.Option("--units", help="Units of the output.")] = None,
+    fmt: Annotated[
+        RutFormat, typer.Option("--format", help="table, json or csv.")
+    ] = RutFormat.table,
+    step: Annotated[
+        int,
+        typer.Option("--step", min=0, help="Round trips between table rows (0: about 20 rows)."),
+    ] = 0,
+    catalog: CatalogOption = None,
+) -> None:
+    """Print the rut curve: rut depth after each round trip, per segment."""
+    from ..analysis import rut_curves
+    from ..report import print_result
+
+    ((path, sc),) = load_all([file], catalog)
+    system: UnitSystem = units.value if units else sc.units
+    if not sc.wants_rut:
+        raise fail_invalid(f"{path}: rut depth needs max_rut_depth on every segment")
+    result, curves, limits = rut_curves(sc, system)
+    if curves is None or limits is None or result.rut is None:
+        print_result(result, console(), str(path))
+        raise typer.Exit(EXIT_MODEL_ERROR)
+    if fmt is RutFormat.json:
+        from ..export import rut_curve_data
+
+        data = rut_curve_data(result, curves, limits)
+        sys.stdout.write(json.dumps(data, indent=2) + "\n")
+    elif fmt is RutFormat.csv:
+        from ..export import rut_curve_csv
+
+        sys.stdout.write(rut_curve_csv(result, curves))
+    else:
+        from ..report import rut_curve_table
+
+        console().print(rut_curve_table(result, curves, str(path), step))
+    raise typer.Exit(EXIT_OK if result.ok else EXIT_MODEL_ERROR)

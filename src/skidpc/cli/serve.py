@@ -1,0 +1,42 @@
+"""``skidpc serve``: the local web app (FastAPI under uvicorn, both loaded only here)."""
+
+from __future__ import annotations
+
+from typing import Annotated
+
+import typer
+
+from .common import CatalogOption, console, fail_invalid
+
+
+def serve_command(
+    host: Annotated[
+        str, typer.Option("--host", help="Interface to bind (default: this machine only).")
+    ] = "127.0.0.1",
+    port: Annotated[int, typer.Option("--port", min=1, max=65535, help="TCP port.")] = 8765,
+    open_browser: Annotated[
+        bool, typer.Option("--open", help="Open the page in a browser.")
+    ] = False,
+    catalog: CatalogOption = None,
+) -> None:
+    """Start the local web app (FastAPI under uvicorn) with the bundled example loaded."""
+    import threading
+    import webbrowser
+
+    import uvicorn
+
+    from .. import __version__
+    from ..scenario import ScenarioError
+    from ..web.app import create_app
+
+    try:
+        application = create_app(catalog)
+    except ScenarioError as exc:
+        raise fail_invalid(exc.report()) from None
+    url = f"http://{'127.0.0.1' if host in ('0.0.0.0', '::') else host}:{port}/"
+    console(stderr=True).print(
+        f"skidpc {__version__} serving on {url} (Ctrl+C to stop)", markup=False
+    )
+    if open_browser:
+        threading.Timer(1.0, lambda: webbrowser.open(url)).start()
+    uvicorn.run(application, host=host, port=port, log_level="warning")

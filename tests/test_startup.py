@@ -1,0 +1,163 @@
+"""Every ``skidpc`` command starts at once: heavy libraries load only where used.
+
+Each check runs in a fresh interpreter (a subprocess), because this test session has
+long since imported everything. Times are measured by ``benchmarks/bench_startup.py``,
+not here.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from .conftest import EXAMPLES, ROOT
+
+#: Libraries that no command needs just to start, and that take long to import.
+HEAVY = (
+    "matplotlib",
+    "openpyxl",
+    "fastapi",
+    "uvicorn",
+    "starlette",
+    "plotly",
+    "pandas",
+    "pint",
+)
+
+
+def python(code: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run(
+        [sys.executable, "-c", code],
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+        timeout=120,
+        check=False,
+    )
+
+
+def loaded_after(command: list[str]) -> set[str]:
+    """Top-level packages in ``sys.modules`` after running ``skidpc COMMAND`` in-process
+    in a fresh interpreter (the exit status is not checked here)."""
+    code = (
+        "import sys, json\n"
+        "from skidpc.cli import app\n"
+        "try:\n"
+        f"    app({command!r}, standalone_mode=False)\n"
+        "except SystemExit:\n"
+        "    pass\n"
+        "sys.stdout.flush()\n"
+        "sys.stderr.write('\\nMODULES ' + json.dumps(sorted(sys.modules)) + '\\n')\n"
+    )
+    done = python(code)
+    assert done.returncode == 0, done.stderr
+    line = [s for s in done.stderr.splitlines() if s.startswith("MODULES ")][-1]
+    return {m.split(".")[0] for m in json.loads(line.removeprefix("MODULES "))}
+
+
+def test_importing_the_cli_loads_no_heavy_library() -> None:
+    done = python(
+        "import skidpc.cli, sys\n"
+        f"print(','.join(m for m in {HEAVY!r} if m in sys.modules or any("
+        "k.startswith(m + '.') for k in sys.modules)))"
+    )
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.strip() == "", f"loaded by 'import skidpc.cli': {done.stdout.strip()}"
+
+
+def test_importing_the_cli_loads_neither_the_schema_nor_the_models() -> None:
+    done = python(
+        "import skidpc.cli, sys\n"
+        "print(','.join(sorted(m for m in sys.modules if m.split('.')[0] in "
+        "('numpy', 'pydantic', 'rich') or m.startswith(('skidpc.scenario', 'skidpc.models', "
+        "'skidpc.analysis')))))"
+    )
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.strip() == ""
+
+
+@pytest.mark.parametrize(
+    "command",
+    [
+        ["validate", str(EXAMPLES / "cable_skidder.toml")],
+        ["run", str(EXAMPLES / "cable_skidder.toml")],
+        ["run", str(EXAMPLES / "forwarder.toml"), "--format", "json"],
+        ["rut", str(EXAMPLES / "forwarder.toml")],
+        ["vehicles"],
+        ["new", "--kind", "forwarder"],
+        ["schema"],
+    ],
+    ids=lambda c: " ".join(Path(a).name for a in c),
+)
+def test_us_commands_load_no_heavy_library(command: list[str]) -> None:
+    assert loaded_after(command) & set(HEAVY) == set()
+
+
+def test_si_scenario_loads_pint_but_not_the_rest() -> None:
+    loaded = loaded_after(["run", str(EXAMPLES / "cable_skidder_si.toml")])
+    assert "pint" in loaded  # conversions are pint's, built on first use
+    assert loaded & {"matplotlib", "openpyxl", "fastapi", "uvicorn", "pandas"} == set()
+
+
+def test_workbook_loads_openpyxl_not_matplotlib(tmp_path: Path) -> None:
+    book = tmp_path / "book.xlsx"
+    loaded = loaded_after(["run", str(EXAMPLES / "cable_skidder.toml"), "-o", str(book)])
+    assert book.is_file()
+    assert "openpyxl" in loaded
+    assert loaded & {"matplotlib", "fastapi", "pint"} == set()
+
+
+def _skidpc() -> list[str]:
+    """The installed console script next to this interpreter, as users run it."""
+    script = Path(sys.executable).parent / ("skidpc.exe" if os.name == "nt" else "skidpc")
+    return [str(script)] if script.exists() else [sys.executable, "-m", "skidpc.cli"]
+
+
+def test_version_from_the_console_script() -> None:
+    from skidpc import __version__
+
+    done = subprocess.run(
+        [*_skidpc(), "--version"], capture_output=True, text=True, timeout=120, check=False
+    )
+    assert done.returncode == 0, done.stderr
+    assert done.stdout == f"skidpc {__version__}\n"
+
+
+def test_python_dash_m_runs_the_cli() -> None:
+    done = subprocess.run(
+        [sys.executable, "-m", "skidpc.cli", "--version"],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        check=False,
+    )
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.startswith("skidpc ")
+
+
+def test_catalog_env_var_matches_the_catalogue() -> None:
+    from skidpc.catalogue import ENV_VAR
+    from skidpc.cli.common import CATALOG_ENV_VAR
+
+    assert CATALOG_ENV_VAR == ENV_VAR
+
+
+def test_units_registry_is_lazy_and_shared() -> None:
+    done = python(
+        "import sys\n"
+        "import skidpc.units as u\n"
+        "assert 'pint' not in sys.modules\n"
+        "assert u.input_to_us(5.0, 'weight', 'us') == 5.0 and 'pint' not in sys.modules\n"
+        "f = u.input_to_us(1.0, 'weight', 'si')\n"
+        "assert 'pint' in sys.modules\n"
+        "assert u.ureg is u.registry() and u.Q_ is u.registry().Quantity\n"
+        "assert f == float(u.Q_(1.0, 'kg').to('lb').magnitude)\n"
+        "print('ok')\n"
+    )
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.strip() == "ok"
