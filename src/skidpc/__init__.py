@@ -1,16 +1,63 @@
 """skidpc: mobility, production and rut-depth simulator for ground-based logging machines.
 
-The successor of SkidPC 2000 (Oregon State University). The physics live in
-:mod:`skidpc.models` as small pure functions in the seed's US customary units;
-:mod:`skidpc.analysis` runs a machine over a trail profile; file formats, units,
-the command line and the web app sit at the edges.
+The successor of SkidPC 2000 (Oregon State University). The public API:
+
+- :func:`skidpc.load` — a validated scenario from a file or a mapping;
+- :meth:`Scenario.replace` — a new validated scenario with some fields changed;
+- :func:`skidpc.run` — the typed result (``to_dict()``/``to_json()``: the result JSON);
+- :func:`skidpc.sweep` — many variants through the array path, as a pandas DataFrame.
+
+The physics live in :mod:`skidpc.models` as small pure functions in the seed's US
+customary units; :mod:`skidpc.analysis` runs a machine over a trail profile; file
+formats, units, the command line and the web app sit at the edges. Names are imported on
+first use, so ``import skidpc`` (and every command) starts at once.
 """
 
+from __future__ import annotations
+
+from importlib import import_module
 from importlib.metadata import PackageNotFoundError, version
+from typing import TYPE_CHECKING, Any
 
 try:
     __version__ = version("skidpc")
 except PackageNotFoundError:  # pragma: no cover - running from a source tree
     __version__ = "0.0.0"
 
-__all__ = ["__version__"]
+if TYPE_CHECKING:
+    from .api import load, run, sweep
+    from .results import Diagnostic, RunResult
+    from .scenario import Scenario, ScenarioError
+
+_LAZY = {
+    "load": "api",
+    "run": "api",
+    "sweep": "api",
+    "Scenario": "scenario",
+    "ScenarioError": "scenario",
+    "RunResult": "results",
+    "Diagnostic": "results",
+}
+__all__ = [
+    "__version__",
+    "load",
+    "run",
+    "sweep",
+    "Scenario",
+    "ScenarioError",
+    "RunResult",
+    "Diagnostic",
+]
+
+
+def __getattr__(name: str) -> Any:
+    module = _LAZY.get(name)
+    if module is None:
+        raise AttributeError(f"module 'skidpc' has no attribute {name!r}")
+    value = getattr(import_module(f".{module}", __name__), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(__all__)

@@ -108,7 +108,10 @@ class ScenarioValues:
         out = np.broadcast_to(base, (self.variants, base.size)).copy()
         for (section, key, index), col in self.columns.items():
             if section == "gears" and key == name:
-                out[:, int(index)] = col  # type: ignore[arg-type]
+                if index == "*":
+                    out[:] = col[:, None]
+                else:
+                    out[:, int(index)] = col  # type: ignore[arg-type]
         return out[:, None, :]
 
     # ---- derived, shared by every machine model
