@@ -1,0 +1,190 @@
+"""Scenario.replace, field paths, model_copy and the SI → US validation."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+
+from skidpc.scenario import (
+    FIELD_QUANTITIES,
+    FIELD_UNITS,
+    FieldPath,
+    Scenario,
+    ScenarioError,
+    load_scenario,
+    parse_path,
+    scenario_json_schema,
+    validate_scenario,
+)
+from skidpc.units import INPUT_UNITS, UNIT_LABELS
+
+EXAMPLES = Path(__file__).parents[1] / "examples"
+
+
+@pytest.fixture
+def skidder() -> Scenario:
+    return load_scenario(EXAMPLES / "cable_skidder.toml")
+
+
+@pytest.fixture
+def crawler() -> Scenario:
+    return load_scenario(EXAMPLES / "tracked_skidder.toml")
+
+
+def _file_problems(tmp_path: Path, sc: Scenario, section: str, key: str, value: Any) -> list[str]:
+    """The problems a JSON file with ``value`` at ``section.key`` gives."""
+    data = sc.model_dump(exclude_none=True)
+    data[section][key] = value
+    path = tmp_path / "s.json"
+    path.write_text(json.dumps(data))
+    with pytest.raises(ScenarioError) as err:
+        load_scenario(path)
+    return err.value.problems
+
+
+@pytest.mark.parametrize("name", sorted(p.name for p in EXAMPLES.glob("*.toml")))
+def test_dump_revalidates_to_the_same_scenario(name: str) -> None:
+    sc = load_scenario(EXAMPLES / name)
+    assert validate_scenario(sc.model_dump(exclude_none=True)) == sc
+    assert sc.replace({}) == sc
+
+
+def test_replace_sets_values_in_the_scenarios_units(skidder: Scenario) -> None:
+    new = skidder.replace(
+        {
+            "title": "variant",
+            "operation.turn_weight": np.float64(9000),
+            "vehicle.weight": 25000,
+            "vehicle.tires.diameter": 66.0,
+            "segment[2].cone_index": np.int64(90),
+            "operation.arch": np.bool_(True),
+        }
+    )
+    assert new.title == "variant" and new.units == skidder.units
+    assert new.operation.turn_weight == 9000.0 and type(new.operation.turn_weight) is float
+    assert new.vehicle.weight == 25000
+    assert new.vehicle.tires.diameter == 66.0  # type: ignore[union-attr]
+    assert [s.cone_index for s in new.segment] == [
+        skidder.segment[0].cone_index,
+        90,
+        *[s.cone_index for s in skidder.segment[2:]],
+    ]
+    every = skidder.replace({"segment[*].cone_index": 80.0})
+    assert all(s.cone_index == 80.0 for s in every.segment)
+    assert skidder.replace({"vehicle.min_speed": None}).vehicle.min_speed is None
+
+
+def test_replace_gears_from_one(crawler: Scenario) -> None:
+    speeds = [g.speed for g in crawler.vehicle.gears]  # type: ignore[union-attr]
+    new = crawler.replace({"vehicle.gears[2].speed": (speeds[0] + speeds[1]) / 2})
+    assert new.vehicle.gears[1].speed == (speeds[0] + speeds[1]) / 2  # type: ignore[union-attr]
+    assert crawler.replace({"vehicle.track_rollers": np.float64(3.0)}).vehicle.track_rollers == 3  # type: ignore[union-attr]
+
+
+def test_bad_value_gives_the_files_line(tmp_path: Path, skidder: Scenario) -> None:
+    with pytest.raises(ScenarioError) as err:
+        skidder.replace({"operation.turn_weight": -5})
+    assert err.value.problems == [
+        "operation.turn_weight = -5: Input should be greater than or equal to 0"
+    ]
+    assert err.value.problems == _file_problems(tmp_path, skidder, "operation", "turn_weight", -5)
+    with pytest.raises(ScenarioError) as err:
+        skidder.replace({"segment[3].cone_index": -1})
+    assert err.value.problems == ["segment[3].cone_index = -1: Input should be greater than 0"]
+    for value in (True, "heavy", 1e400):
+        with pytest.raises(ScenarioError) as err:
+            skidder.replace({"operation.turn_weight": value})
+        if value != 1e400:
+            assert err.value.problems == _file_problems(
+                tmp_path, skidder, "operation", "turn_weight", value
+            )
+
+
+@pytest.mark.parametrize(
+    ("path", "words"),
+    [
+        ("vehicle.wieght", "did you mean 'weight'"),
+        ("operaton.turn_weight", "did you mean 'operation'"),
+        ("operation.turn_wieght", "did you mean 'turn_weight'"),
+        ("segment[4].cone_index", "out of range; the scenario has 3 segments"),
+        ("segment[0].cone_index", "counted from 1"),
+        ("segment.cone_index", "segment[1]"),
+        ("vehicle.gears[1].speed", "has no gears"),
+        ("vehicle.track_rollers", "does not take this field"),
+        ("vehicle.tires", "is a table"),
+        ("units", "cannot be replaced"),
+        ("vehicle.kind", "cannot be replaced"),
+        ("vehicle..weight", "not a field path"),
+    ],
+)
+def test_bad_paths_name_the_path(skidder: Scenario, path: str, words: str) -> None:
+    with pytest.raises(ScenarioError) as err:
+        skidder.replace({path: 1.0})
+    (line,) = err.value.problems
+    assert line.startswith(f"{path}: ") and words in line
+
+
+def test_parse_path() -> None:
+    assert parse_path("vehicle.gears[2].speed") == FieldPath(
+        "vehicle.gears[2].speed", "gears", "speed", 1, "speed"
+    )
+    assert parse_path("segment[*].cone_index") == FieldPath(
+        "segment[*].cone_index", "segment", "cone_index", "*", "pressure"
+    )
+    assert parse_path("vehicle.tires.diameter").section == "tires"
+    assert parse_path("title") == FieldPath("title", "", "title", None, None)
+    assert parse_path("operation.delay").unit_kind is None  # %: not converted
+    assert parse_path("vehicle.weight").unit_kind == "weight"
+    with pytest.raises(ScenarioError, match="did you mean 'cone_index'"):
+        parse_path("segment[1].cone_indx")
+
+
+def test_model_copy_validates(skidder: Scenario) -> None:
+    with pytest.raises(ScenarioError, match=r"operation.turn_weight = -5"):
+        skidder.model_copy(
+            update={"operation": {**skidder.operation.model_dump(), "turn_weight": -5}}
+        )
+    with pytest.raises(ScenarioError, match=r"turn_weight = -5"):
+        skidder.operation.model_copy(update={"turn_weight": -5})
+    assert skidder.model_copy(update={"title": "t"}).title == "t"
+    assert skidder.model_copy() == skidder
+
+
+def test_si_value_invalid_in_us_units_is_a_scenario_error() -> None:
+    si = load_scenario(EXAMPLES / "cable_skidder_si.toml")
+    with pytest.raises(ScenarioError) as err:
+        si.replace({"vehicle.weight": 1e308})  # valid in kg, overflows in lb
+    assert err.value.problems == [
+        "vehicle.weight = inf: must be a finite number (not NaN or infinity) "
+        "(once converted to US units)"
+    ]
+    bad = Scenario.model_validate(
+        {
+            **si.model_dump(exclude_none=True),
+            "vehicle": {**si.vehicle.model_dump(), "weight": 1e308},
+        }
+    )
+    with pytest.raises(ScenarioError, match=r"vehicle\.weight"):
+        bad.to_us()
+
+
+def test_each_unit_declared_once() -> None:
+    assert set(FIELD_UNITS.values()) <= set(INPUT_UNITS)
+    assert set(FIELD_QUANTITIES.values()) <= set(UNIT_LABELS)
+    assert FIELD_QUANTITIES[("operation", "operating_cost")] == "cost"
+    assert FIELD_QUANTITIES[("operation", "terminal_time")] == "time"
+    schema = scenario_json_schema()["$defs"]
+    weight = schema["RubberTiredSkidder"]["properties"]["weight"]
+    assert weight["x-unit"] == "weight" and weight["description"].endswith("[lb | kg]")
+    assert schema["Operation"]["properties"]["operating_cost"]["description"].endswith("[$/hr]")
+    for (section, field), kind in FIELD_QUANTITIES.items():
+        model = {"tires": "Tires", "gears": "Gear", "operation": "Operation", "segment": "Segment"}
+        name = model.get(section, "TrackedSkidder")
+        props = schema[name]["properties"]
+        if field not in props:
+            props = schema["RubberTiredSkidder"]["properties"]
+        assert props[field]["x-unit"] == kind
