@@ -119,6 +119,8 @@ def test_bad_value_gives_the_files_line(tmp_path: Path, skidder: Scenario) -> No
         ("units", "cannot be replaced"),
         ("vehicle.kind", "cannot be replaced"),
         ("vehicle..weight", "not a field path"),
+        ("vehicle.tires[1].diameter", "is not a list"),
+        ("segment[1].slope[2]", "is not a list"),
     ],
 )
 def test_bad_paths_name_the_path(skidder: Scenario, path: str, words: str) -> None:

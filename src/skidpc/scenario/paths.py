@@ -96,6 +96,12 @@ def _section(path: str, tokens: list[tuple[str, str | None]]) -> tuple[Section, 
     """(section, index, field) of a tokenised path, or raise naming the path."""
     names = [t[0] for t in tokens]
     head, raw_index = tokens[0]
+    for at_, (name, index) in enumerate(tokens):
+        listed = (at_ == 0 and name == "segment") or (
+            at_ == 1 and names[:2] == ["vehicle", "gears"]
+        )
+        if index is not None and not listed:
+            raise _fail(path, f"'{name}' is not a list (only segment[n] and vehicle.gears[n])")
     if len(tokens) == 1:
         return "", None, head
     if head == "vehicle" and names[1] == "tires" and len(tokens) == 3:
@@ -114,11 +120,18 @@ def _section(path: str, tokens: list[tuple[str, str | None]]) -> tuple[Section, 
     raise _fail(path, "not a field path (e.g. vehicle.tires.diameter, vehicle.gears[1].speed)")
 
 
-def parse_path(path: str) -> FieldPath:
-    """Parse a field path; raise :class:`ScenarioError` naming it if no scenario has it."""
+def parse_path(path: str, scenario: Scenario | None = None) -> FieldPath:
+    """Parse a field path; raise :class:`ScenarioError` naming it if no scenario has it.
+
+    With ``scenario``, the path must also fit it: a field its vehicle kind takes, an
+    index within its gears or segments, not a field :meth:`Scenario.replace` refuses.
+    """
     section, index, field = _section(path, _tokens(path))
     allowed = _SECTION_FIELDS[section]
     if field not in allowed:
+        if scenario is not None and section == "vehicle":  # hint with this kind's fields
+            kind_fields = VEHICLE_MODELS[scenario.vehicle.kind].model_fields
+            allowed = sorted(set(kind_fields) - {"tires", "gears"})
         if section == "" and field in ("vehicle", "operation", "segment"):
             raise _fail(path, "is a table; name one of its fields (e.g. operation.turn_weight)")
         if section == "vehicle" and field in ("tires", "gears"):
@@ -127,7 +140,10 @@ def parse_path(path: str) -> FieldPath:
             path,
             f"unknown field '{field}'{close_match(field, allowed)} (allowed: {', '.join(allowed)})",
         )
-    return FieldPath(path, section, field, index, FIELD_UNITS.get((section, field)))
+    fp = FieldPath(path, section, field, index, FIELD_UNITS.get((section, field)))
+    if scenario is not None:
+        table_locations(fp, scenario)
+    return fp
 
 
 # --------------------------------------------------------------------------- a scenario's
@@ -231,7 +247,7 @@ def apply_changes(sc: Scenario, changes: Mapping[str, Any]) -> dict[str, Any]:
     for path, value in changes.items():
         if not isinstance(path, str):
             raise ScenarioError(_SOURCE, [f"{path!r}: a path is a string"])
-        fp = parse_path(path)
+        fp = parse_path(path, sc)
         spec = field_spec(field_model(fp, sc), fp.field)
         new = plain_value(value, spec)
         for loc in table_locations(fp, sc):

@@ -192,7 +192,7 @@ def invalid_variants(base: Scenario, columns: Mapping[str, Any]) -> BoolArray:
     cols, n = _columns(columns)
     values: dict[Key, tuple[FieldPath, FieldSpec, Any]] = {}
     for path, col in cols.items():
-        fp = parse_path(path)
+        fp = parse_path(path, base)
         locations = table_locations(fp, base)
         spec = field_spec(field_model(fp, base), fp.field)
         if col.dtype.kind not in _VECTOR_KINDS:
