@@ -5,7 +5,14 @@ pass, round trips to the limit in closed form) through the array path in one cal
 sample of the same segments one at a time through the same functions in a Python loop,
 then prints both throughputs and their ratio, measured in this one run.
 
+Then the public route: ``skidpc.sweep`` over 10,000 variants of each bundled example
+(every variant a full analysis: validation, mobility, production, rut) against a loop of
+``skidpc.run(scenario.replace(variant))`` over a sample of the same variants; and the
+wheeled array core against the limit of its arithmetic on this core (each NumPy ufunc
+call a pass over the arrays, at the rate of the simplest one, ``np.multiply``).
+
     python benchmarks/bench_segments.py [--n 100000] [--loop-sample 2000]
+                                        [--variants 10000] [--run-sample 200]
 """
 
 from __future__ import annotations
@@ -19,6 +26,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
+import skidpc
 from skidpc.analysis.tracked import (
     TrackedInputs,
     TrackedSegments,
@@ -33,6 +41,28 @@ from skidpc.analysis.wheeled import (
 )
 from skidpc.models import rut
 from skidpc.models.rut import cumulative_rut
+
+ROOT = __import__("pathlib").Path(__file__).resolve().parents[1]
+#: Swept fields per bundled example: path → (low, high) of a uniform draw, file units.
+SWEEPS: dict[str, dict[str, tuple[float, float]]] = {
+    "cable_skidder.toml": {
+        "operation.turn_weight": (2000, 12000),
+        "segment[*].cone_index": (60, 240),
+    },
+    "cable_skidder_si.toml": {
+        "operation.turn_weight": (900, 5500),
+        "segment[*].cone_index": (400, 1650),
+    },
+    "forwarder.toml": {"operation.turn_weight": (8000, 30000), "segment[*].cone_index": (60, 240)},
+    "clambunk_skidder.toml": {
+        "operation.turn_weight": (8000, 30000),
+        "segment[*].cone_index": (60, 240),
+    },
+    "tracked_skidder.toml": {
+        "operation.turn_weight": (2000, 12000),
+        "segment[*].cone_index": (60, 240),
+    },
+}
 
 FloatArray = npt.NDArray[np.float64]
 ArrayLike = npt.ArrayLike
@@ -112,6 +142,8 @@ def main() -> None:
         default=2_000,
         help="segments evaluated one by one (the loop's rate is per segment)",
     )
+    parser.add_argument("--variants", type=int, default=10_000, help="variants per sweep")
+    parser.add_argument("--run-sample", type=int, default=200, help="variants run one by one")
     args = parser.parse_args()
     x, rut_inputs = random_wheeled(args.n)
     evaluate(take(x, 0), {k: v[0] for k, v in rut_inputs.items()})  # warm-up (grids, caches)
@@ -132,6 +164,8 @@ def main() -> None:
     print(f"  python loop: {m:>9,d} segments in {t_loop:8.3f} s = {loop_rate:14,.0f} seg/s")
     print(f"  ratio array/loop: {array_rate / loop_rate:,.0f}x")
     tracked_report(args.n, m)
+    arithmetic_limit_report(x, rut_inputs, t_array / args.n)
+    sweep_report(args.variants, args.run_sample)
 
 
 # ----------------------------------------------------------------------------- tracked
@@ -253,6 +287,120 @@ def tracked_report(n: int, m: int) -> None:
     print(f"  array path : {n:>9,d} segments in {t_array:8.3f} s = {array_rate:14,.0f} seg/s")
     print(f"  python loop: {m:>9,d} segments in {t_loop:8.3f} s = {loop_rate:14,.0f} seg/s")
     print(f"  ratio array/loop: {array_rate / loop_rate:,.0f}x")
+
+
+class _Counted(np.ndarray):
+    """An array that counts the NumPy calls made on it and the elements they produce."""
+
+    calls = 0
+    elements = 0
+
+    def __array_ufunc__(self, ufunc: Any, method: str, *inputs: Any, **kwargs: Any) -> Any:
+        plain = [i.view(np.ndarray) if isinstance(i, _Counted) else i for i in inputs]
+        if "out" in kwargs:
+            kwargs["out"] = tuple(
+                o.view(np.ndarray) if isinstance(o, _Counted) else o for o in kwargs["out"]
+            )
+        return _count(getattr(ufunc, method)(*plain, **kwargs))
+
+    def __array_function__(self, func: Any, types: Any, args: Any, kwargs: Any) -> Any:
+        return _count(func._implementation(*args, **kwargs))
+
+
+def _count(out: Any) -> Any:
+    first = out[0] if isinstance(out, tuple) and out else out
+    _Counted.calls += 1
+    _Counted.elements += int(np.size(first)) if isinstance(first, np.ndarray) else 0
+    return _wrap(out)
+
+
+def _wrap(out: Any) -> Any:
+    if isinstance(out, tuple | list):
+        return type(out)(_wrap(o) for o in out)
+    if isinstance(out, np.ndarray) and not isinstance(out, _Counted):
+        return out.view(_Counted)
+    return out
+
+
+def element_operations(x: WheeledInputs, rut_inputs: dict[str, Any]) -> tuple[int, float]:
+    """NumPy calls of one wheeled evaluation and the elements they produce per segment.
+
+    The inputs are viewed as :class:`_Counted` (and ``np.asarray`` keeps the view while
+    counting), so every ufunc, operator and array function the core runs is counted with
+    the size of its result; the counted run's speeds are checked equal to a plain run's.
+    """
+    n = np.asarray(x.weight).size
+    counted = replace(
+        x,
+        **{
+            f.name: np.asarray(getattr(x, f.name)).view(_Counted)
+            for f in fields(x)
+            if np.ndim(getattr(x, f.name))
+        },
+    )
+    _Counted.calls = _Counted.elements = 0
+    plain_asarray, np.asarray = np.asarray, np.asanyarray  # type: ignore[assignment]
+    try:
+        r, _ = evaluate(counted, {k: np.asarray(v).view(_Counted) for k, v in rut_inputs.items()})
+    finally:
+        np.asarray = plain_asarray  # type: ignore[assignment]
+    same = np.array_equal(r.speed.view(np.ndarray), evaluate(x, rut_inputs)[0].speed)
+    assert same, "the counted evaluation must compute the same numbers"
+    return _Counted.calls, _Counted.elements / n
+
+
+def arithmetic_limit_report(
+    x: WheeledInputs, rut_inputs: dict[str, Any], per_segment: float
+) -> None:
+    """The wheeled core against the limit of its arithmetic on one core: every NumPy call
+    is a pass over arrays, so a segment costs at least (elements it produces) × (time of
+    one element of the simplest pass, ``np.multiply`` of two arrays of the same size)."""
+    calls, elements = element_operations(x, rut_inputs)
+    n = np.asarray(x.weight).size
+    a, b = np.random.default_rng(2).random((2, n))
+    t_element = min(timed(lambda: np.multiply(a, b)) for _ in range(20)) / n
+    limit = 1.0 / (elements * t_element)
+    print("wheeled array core against the limit of its arithmetic (one core)")
+    print(
+        f"  {calls:,d} NumPy calls per evaluation, {elements:,.0f} element operations per "
+        f"segment; np.multiply: {1 / t_element:,.0f} elements/s"
+    )
+    print(
+        f"  limit {limit:12,.0f} seg/s; measured {1 / per_segment:12,.0f} seg/s "
+        f"({limit * per_segment:.2f}x the limit's time)"
+    )
+
+
+def sweep_rates(
+    sc: skidpc.Scenario, columns: dict[str, FloatArray], sample: int
+) -> tuple[float, float]:
+    """Variants per second of skidpc.sweep and of a loop of skidpc.run(replace())."""
+    skidpc.sweep(sc, {p: c[:10] for p, c in columns.items()})  # warm-up (imports, grids)
+    variants = len(next(iter(columns.values())))
+    t_sweep = min(timed(lambda: skidpc.sweep(sc, columns)) for _ in range(3))
+
+    def loop() -> None:
+        for i in range(sample):
+            skidpc.run(sc.replace({p: float(c[i]) for p, c in columns.items()}))
+
+    return variants / t_sweep, sample / timed(loop)
+
+
+def sweep_report(variants: int, sample: int) -> None:
+    """skidpc.sweep over ``variants`` variants of each example against a loop of runs."""
+    print(
+        f"skidpc.sweep ({variants:,d} variants) against a loop of "
+        f"skidpc.run(replace()) ({sample} variants)"
+    )
+    for name, swept in SWEEPS.items():
+        sc = skidpc.load(ROOT / "examples" / name)
+        rng = np.random.default_rng(3)
+        columns = {p: rng.uniform(lo, hi, variants) for p, (lo, hi) in swept.items()}
+        sweep_rate, run_rate = sweep_rates(sc, columns, sample)
+        print(
+            f"  {name:24s} sweep {sweep_rate:11,.0f}/s  run loop {run_rate:8,.0f}/s  "
+            f"ratio {sweep_rate / run_rate:6,.0f}x"
+        )
 
 
 if __name__ == "__main__":
