@@ -18,6 +18,7 @@ nav:
   - Home: index.md
   - Getting started: getting-started.md
   - Commands: commands.md
+  - Python API: api.md
   - Web app: web.md
   - Scenario file: scenario.md
   - Model reference: model.md
