@@ -1,0 +1,418 @@
+"""Bekker reactions under a rigid track: sinkages, end reactions and their bounded solve.
+
+Sources: SkidPC 2000 (Olsen et al., Oregon State University), Appendix A "Tracked
+skidder equations" and the VB6 crawler module (``PressureDistribution``,
+``SumForcesNormalToGround``, ``SumMomentsAboutFrontWheels``), as rebuilt in model-notes
+Part B (interpretations B-1 to B-35). The reaction model is Bekker's (1969)
+pressure-sinkage relation ``p = (kc/b + kφ)·z^n`` under a rigid track with a linear
+sinkage profile.
+
+Units and broadcasting as in :mod:`skidpc.models.tracks`: forces [lb], lengths and
+sinkages [in], areas [in²], moments [lb·in], pressures [psi].
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+import numpy.typing as npt
+
+from ._common import ArrayLike, BoolArray, FloatArray, _f
+from .layout import track_layout  # noqa: F401  (the doctest of solve_reactions uses it)
+
+#: Bekker (1969) soil parameters as coded in SkidPC 2000 (B-2): exponent of deformation
+#: n [-], cohesive modulus kc [lb/in^(n+1)], frictional modulus k0 (kφ) [lb/in^(n+2)].
+BEKKER_SOIL: dict[str, dict[str, float]] = {
+    "fine": {"n": 0.4, "kc": 17.0, "k0": 12.0},
+    "coarse": {"n": 0.66, "kc": 20.0, "k0": 16.0},
+}
+
+
+def bekker_modulus(kc: ArrayLike, k0: ArrayLike, track_width: ArrayLike) -> FloatArray:
+    """Bekker's (1969) combined modulus ``KCBKO = kc/b + kφ`` [lb/in^(n+2)] (SkidPC 2000).
+
+    kc : cohesive modulus; k0 : frictional modulus (:data:`BEKKER_SOIL`); track_width : b [in].
+
+    >>> float(bekker_modulus(17, 12, 16))
+    13.0625
+    """
+    return _f(kc) / _f(track_width) + _f(k0)
+
+
+def end_sinkage(
+    reaction: ArrayLike, area: ArrayLike, modulus: ArrayLike, exponent: ArrayLike
+) -> FloatArray:
+    """Sinkage at an end reaction point from its reaction, Bekker (1969) inverted [in].
+
+    ``ZZ = (|R|/(AINC·KCBKO))^(1/n)``, negative when R < 0 (that end is off the ground)
+    (SkidPC 2000 ``SumForcesNormalToGround``).
+
+    reaction : R [lb]; area : AINC [in²]; modulus : KCBKO; exponent : n [-].
+
+    >>> round(float(end_sinkage(-13.0625 * 100 * 2**0.4, 100, 13.0625, 0.4)), 12)
+    -2.0
+    """
+    R = _f(reaction)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        z = (np.abs(R) / (_f(area) * _f(modulus))) ** (1.0 / _f(exponent))
+    return np.where(R < 0, -z, z)
+
+
+def point_reaction(
+    sinkage: ArrayLike, area: ArrayLike, modulus: ArrayLike, exponent: ArrayLike
+) -> FloatArray:
+    """Ground reaction at a point of sinkage z, Bekker (1969) ``r = z^n·AINC·KCBKO`` [lb].
+
+    Zero where ``z <= 0`` (the track is off the ground there).
+
+    sinkage : z [in]; area : AINC [in²]; modulus : KCBKO; exponent : n [-].
+
+    >>> float(point_reaction(2.0, 100, 13.0625, 0.4)) == 2.0**0.4 * 100 * 13.0625
+    True
+    """
+    z = np.maximum(_f(sinkage), 0.0)
+    return z ** _f(exponent) * _f(area) * _f(modulus)
+
+
+def linear_sinkage(
+    front_sinkage: ArrayLike, rear_sinkage: ArrayLike, positions: ArrayLike, track_length: ArrayLike
+) -> FloatArray:
+    """Sinkage at each reaction point of a rigid track ``ZZ(i) = (ZZ(BCK) − ZZ(1))/L·XX(i) + ZZ(1)`` [in].
+
+    front_sinkage, rear_sinkage : ZZ(1), ZZ(BCK) [in], shape (...); positions : XX [in],
+    shape (..., points); track_length : L [in], shape (...).
+
+    >>> linear_sinkage(1.0, 3.0, [0, 43, 86], 86).tolist()
+    [1.0, 2.0, 3.0]
+    """
+    z1 = _f(front_sinkage)[..., None]
+    zb = _f(rear_sinkage)[..., None]
+    return (zb - z1) / _f(track_length)[..., None] * _f(positions) + z1
+
+
+class ReactionSums(NamedTuple):
+    """Residuals of the reaction model: SUM [lb] (forces normal to the ground) and
+    PROD [lb·in] (moments about the front of the track)."""
+
+    forces: FloatArray
+    moments: FloatArray
+
+
+def reaction_sums(
+    front_reaction: ArrayLike,
+    rear_reaction: ArrayLike,
+    positions: ArrayLike,
+    areas: ArrayLike,
+    modulus: ArrayLike,
+    exponent: ArrayLike,
+    gross_weight: ArrayLike,
+    moment: ArrayLike,
+) -> ReactionSums:
+    """SkidPC 2000 ``SumForcesNormalToGround`` and ``SumMomentsAboutFrontWheels``.
+
+    .. math::
+        SUM = GCW - \\sum_i r_i,\\qquad PROD = -M + \\sum_i r_i XX_i
+
+    with the end sinkages from the end reactions (:func:`end_sinkage`), the linear
+    sinkage profile between them, ``r_i`` from :func:`point_reaction` (the end reactions
+    clipped at 0) and ``M = GCW·XR`` (:func:`applied_moment`).
+
+    front_reaction, rear_reaction : R1, RBCK [lb], shape (...); positions, areas : XX [in],
+    AINC [in²], shape (..., points) (:func:`track_layout`); modulus : KCBKO; exponent : n;
+    gross_weight : GCW [lb]; moment : M [lb·in].
+    """
+    XX, A = _f(positions), _f(areas)
+    n = _f(exponent)[..., None]
+    K = _f(modulus)[..., None]
+    L = XX[..., -1]
+    z1 = end_sinkage(front_reaction, A[..., 0], K[..., 0], n[..., 0])
+    zb = end_sinkage(rear_reaction, A[..., -1], K[..., 0], n[..., 0])
+    r = point_reaction(linear_sinkage(z1, zb, XX, L), A, K, n)
+    return ReactionSums(_f(gross_weight) - r.sum(axis=-1), -_f(moment) + (r * XX).sum(axis=-1))
+
+
+class ReactionSolution(NamedTuple):
+    """End reactions of the tracks and the search outcome.
+
+    front, rear : R1, RBCK [lb] (negative: that end is off the ground);
+    max_pressure : PMAX [psi]; front_sinkage, rear_sinkage : ZZ(1), ZZ(BCK) [in];
+    forces, moments : SUM [lb] and PROD [lb·in] re-evaluated at the solution with
+    :func:`reaction_sums`; converged : |SUM| <= 1 lb and |PROD| < 100 lb·in;
+    iterations : iterations of the bracketed search.
+    """
+
+    front: FloatArray
+    rear: FloatArray
+    max_pressure: FloatArray
+    front_sinkage: FloatArray
+    rear_sinkage: FloatArray
+    forces: FloatArray
+    moments: FloatArray
+    converged: BoolArray
+    iterations: npt.NDArray[np.intp]
+
+
+#: Tolerances of the reaction solve: the search stops at |PROD| <= ``moment_tol``
+#: (the notes' robust fallback); a solution counts as converged with |SUM| <= ``force_ok``
+#: and |PROD| < ``moment_ok`` (the VB code's tolerances, model-notes §4.2).
+REACTION_TOLERANCES = {"moment_tol": 1e-5, "force_ok": 1.0, "moment_ok": 100.0, "max_iter": 200}
+
+
+def _weights(
+    theta: FloatArray, XX: FloatArray, A: FloatArray, L: FloatArray, n: FloatArray
+) -> FloatArray:
+    c, s = np.cos(theta)[:, None], np.sin(theta)[:, None]
+    z = c + (s - c) * (XX / L[:, None])
+    return A * np.maximum(z, 0.0) ** n[:, None]
+
+
+class _Problem(NamedTuple):
+    """The arguments of :func:`solve_reactions` broadcast together, one row a problem.
+
+    shape : broadcast shape of the problems; G : GCW [lb]; XR : resultant [in];
+    K : KCBKO; n : Bekker n [-], each shape (problems,); XX, A : positions [in] and
+    areas [in²], shape (problems, points); L : XX[:, -1] [in]; valid : finite GCW > 0
+    and 0 < XR < L (the others are not solved and come out NaN).
+    """
+
+    shape: tuple[int, ...]
+    G: FloatArray
+    XR: FloatArray
+    K: FloatArray
+    n: FloatArray
+    XX: FloatArray
+    A: FloatArray
+    L: FloatArray
+    valid: BoolArray
+
+
+class _Bracket(NamedTuple):
+    """Bracket [a, b] of θ with g(a) = fa < 0 < g(b) = fb, and the target of the root:
+    p_xr = XR/L, F_xr = F(XR/L), inv_n = 1/n (see :func:`_bracket`)."""
+
+    a: FloatArray
+    b: FloatArray
+    fa: FloatArray
+    fb: FloatArray
+    p_xr: FloatArray
+    F_xr: FloatArray
+    inv_n: FloatArray
+
+
+def _bracket(pb: _Problem) -> _Bracket:
+    """Bracket of the moment equation's root in the profile direction θ, every problem."""
+    XR, n, XX, A, L = pb.XR, pb.n, pb.XX, pb.A, pb.L
+    # Root of g(θ) = F(centroid/L) − F(XR/L), F(p) = p^(1/n) − (1 − p)^(1/n): F is
+    # increasing and undoes the z^n flattening at both ends (centroid ∝ (θ − θa)^n
+    # where a second point just touches the ground), so g is nearly linear there.
+    # Bracket: at θa the second point just touches the ground (below θa only the front
+    # point carries load, centroid 0), at θb the last but one point just leaves it
+    # (above θb only the rear point, centroid L): g(θa) = −1 − F(XR/L),
+    # g(θb) = 1 − F(XR/L).
+    inv_n = 1.0 / n
+    with np.errstate(invalid="ignore"):
+        p_xr = XR / L
+        F_xr = p_xr**inv_n - (1.0 - p_xr) ** inv_n
+    x2 = np.min(np.where(A[:, 1:] > 0, XX[:, 1:], L[:, None]), axis=1)
+    xb = np.max(np.where(A[:, :-1] > 0, XX[:, :-1], 0.0), axis=1)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        a = np.arctan(-(L - x2) / x2)
+        b = np.pi + np.arctan(-(L - xb) / xb)
+    a = np.where(np.isfinite(a), a, -np.pi / 2)
+    b = np.where(np.isfinite(b), b, np.pi / 2)
+    fa = -1.0 - F_xr
+    fb = 1.0 - F_xr
+    return _Bracket(a, b, fa, fb, p_xr, F_xr, inv_n)
+
+
+def _illinois(
+    pb: _Problem, br: _Bracket, moment_tol: float, max_iter: int
+) -> tuple[FloatArray, npt.NDArray[np.intp]]:
+    """Illinois regula falsi on every valid bracket at once (the bracket is updated in place).
+
+    Returns θ (NaN where not valid) and the iterations; a problem stops at
+    ``|PROD| = GCW·|centroid − XR| <= moment_tol``, at g = 0 or at a collapsed bracket.
+    """
+    G, n, XX, A, L = pb.G, pb.n, pb.XX, pb.A, pb.L
+    a, b, fa, fb, p_xr, F_xr, inv_n = br
+    size = G.size
+    theta = np.full(size, np.nan)
+    side = np.zeros(size, dtype=np.int8)
+    streak = np.zeros(size, dtype=np.intp)
+    iterations = np.zeros(size, dtype=np.intp)
+    active = np.flatnonzero(pb.valid)
+    for it in range(1, max_iter + 1):
+        if active.size == 0:
+            break
+        ai, bi, fai, fbi = a[active], b[active], fa[active], fb[active]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            c = (ai * fbi - bi * fai) / (fbi - fai)
+        # bisect when the secant point is not strictly inside, or after two
+        # updates of the same end in a row (slow one-sided convergence)
+        slow = ~((c > ai) & (c < bi)) | (streak[active] >= 2)
+        c = np.where(slow, 0.5 * (ai + bi), c)
+        w = _weights(c, XX[active], A[active], L[active], n[active])
+        S = w.sum(axis=1)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            p = (w * XX[active]).sum(axis=1) / S / L[active]
+        p = np.where(S > 0, np.clip(p, 0.0, 1.0), np.where(c < 0.75 * np.pi, 0.0, 1.0))
+        hc = (p - p_xr[active]) * L[active]  # centroid − XR [in]
+        ni = inv_n[active]
+        fc = p**ni - (1.0 - p) ** ni - F_xr[active]
+        theta[active] = c
+        iterations[active] = it
+        done = (np.abs(hc) * G[active] <= moment_tol) | (fc == 0.0)
+        # Illinois update: keep the bracket, halve the stale end's value
+        same_b = fc * fbi > 0
+        sd = side[active]
+        new_fa = np.where(same_b, np.where(sd == -1, fai / 2.0, fai), fc)
+        new_fb = np.where(same_b, fc, np.where(sd == 1, fbi / 2.0, fbi))
+        a[active] = np.where(same_b, ai, c)
+        b[active] = np.where(same_b, c, bi)
+        fa[active] = new_fa
+        fb[active] = new_fb
+        new_side = np.where(same_b, -1, 1).astype(np.int8)
+        streak[active] = np.where(new_side == sd, streak[active] + 1, 0)
+        side[active] = new_side
+        collapsed = (b[active] - a[active]) <= 4.0 * np.finfo(float).eps * np.maximum(
+            1.0, np.abs(c)
+        )
+        active = active[~(done | collapsed)]
+    return theta, iterations
+
+
+def _scaled_solution(
+    pb: _Problem, theta: FloatArray, iterations: npt.NDArray[np.intp]
+) -> ReactionSolution:
+    """End reactions from the direction θ scaled to carry GCW, with re-evaluated residuals."""
+    shape, G, XR, K, n, XX, A, L, valid = pb
+    # scale the profile: reactions from the direction φ = (cos θ, sin θ)
+    th = np.where(valid, theta, 0.0)
+    w = _weights(th, XX, A, L, n)
+    S = w.sum(axis=1)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        scale = G / S  # = KCBKO·λ^n
+        phi1, phib = np.cos(th), np.sin(th)
+        R1 = np.sign(phi1) * np.abs(phi1) ** n * A[:, 0] * scale
+        RB = np.sign(phib) * np.abs(phib) ** n * A[:, -1] * scale
+        lam = (scale / K) ** (1.0 / n)
+        pmax = np.where(R1 >= RB, R1 / A[:, 0], RB / A[:, -1])
+    R1 = np.where(valid, R1, np.nan)
+    RB = np.where(valid, RB, np.nan)
+    sums = reaction_sums(R1, RB, XX, A, K, n, G, G * XR)
+    ok = (
+        valid
+        & np.isfinite(sums.forces)
+        & np.isfinite(sums.moments)
+        & (np.abs(sums.forces) <= REACTION_TOLERANCES["force_ok"])
+        & (np.abs(sums.moments) < REACTION_TOLERANCES["moment_ok"])
+    )
+    return ReactionSolution(
+        R1.reshape(shape),
+        RB.reshape(shape),
+        np.where(valid, pmax, np.nan).reshape(shape),
+        np.where(valid, lam * phi1, np.nan).reshape(shape),
+        np.where(valid, lam * phib, np.nan).reshape(shape),
+        sums.forces.reshape(shape),
+        sums.moments.reshape(shape),
+        ok.reshape(shape),
+        iterations.reshape(shape),
+    )
+
+
+def solve_reactions(
+    gross_weight: ArrayLike,
+    resultant: ArrayLike,
+    positions: ArrayLike,
+    areas: ArrayLike,
+    modulus: ArrayLike,
+    exponent: ArrayLike,
+    *,
+    moment_tol: float = REACTION_TOLERANCES["moment_tol"],
+    max_iter: int = int(REACTION_TOLERANCES["max_iter"]),
+) -> ReactionSolution:
+    """End reactions R1, RBCK with SUM = 0 and PROD = 0, bracketed and vectorised.
+
+    Solves the two equilibrium equations of SkidPC 2000's reaction-point search
+    (labels 7510..8440; model-notes §4.1, §4.2, B-9) without its unbounded stepping.
+    Given the two end sinkages, the linear sinkage profile fixes every reaction
+    (Bekker 1969, ``r_i = KCBKO·AINC_i·max(z_i, 0)^n``). Scaling the profile by λ scales
+    every reaction by λ^n, so the centroid of the reactions depends only on the profile's
+    direction ``(ZZ(1), ZZ(BCK)) ∝ (cos θ, sin θ)``, θ ∈ (−π/2, π): it rises
+    monotonically from 0 (front end only) to L (rear end only). The moment equation is
+    the 1-D root ``centroid(θ) = XR``, bracketed on [−π/2, π] and solved by the Illinois
+    variant of regula falsi (superlinear, never leaves the bracket); the force
+    equation then fixes λ in closed form, ``λ^n = GCW/(KCBKO·Σ AINC_i·max(φ_i, 0)^n)``,
+    so SUM = 0 up to rounding. Iterations stop at ``|PROD| = GCW·|centroid − XR| <=
+    moment_tol`` [lb·in] or at a collapsed bracket, at most ``max_iter`` (bounded);
+    the residuals are then re-evaluated with :func:`reaction_sums`, and a solution with
+    ``|SUM| > 1`` lb or ``|PROD| >= 100`` lb·in (the code's tolerances) or a non-finite
+    one is flagged ``converged = False``.
+
+    ``PMAX = R1/AINC(1)`` if ``R1 >= RBCK`` else ``RBCK/AINC(BCK)`` (label 8440).
+
+    Parameters
+    ----------
+    gross_weight : GCW [lb], shape (...)
+    resultant : XR, behind the front of the track [in], shape (...), in (0, L)
+    positions, areas : XX [in], AINC [in²], shape (..., points) (:func:`track_layout`)
+    modulus : KCBKO (:func:`bekker_modulus`), shape (...)
+    exponent : Bekker n [-], shape (...)
+    moment_tol : stop when |PROD| <= moment_tol [lb·in]
+    max_iter : iteration cap
+
+    Examples
+    --------
+    A centred resultant loads both ends equally:
+
+    >>> lay = track_layout(86, 16, 6)
+    >>> s = solve_reactions(20000.0, 43.0, lay.positions, lay.areas, 13.0625, 0.4)
+    >>> bool(s.converged), round(float(s.front - s.rear), 6), abs(float(s.forces)) < 1e-6
+    (True, 0.0, True)
+    """
+    G, XR, K, n = np.broadcast_arrays(_f(gross_weight), _f(resultant), _f(modulus), _f(exponent))
+    shape = G.shape
+    XX_b = np.broadcast_to(_f(positions), (*shape, np.shape(positions)[-1]))
+    A_b = np.broadcast_to(_f(areas), XX_b.shape)
+    m = XX_b.shape[-1]
+    G, XR, K, n = (np.ravel(v) for v in (G, XR, K, n))
+    XX = XX_b.reshape(-1, m)
+    A = A_b.reshape(-1, m)
+    L = XX[:, -1]
+    valid = np.isfinite(G) & (G > 0) & np.isfinite(XR) & (XR > 0) & (XR < L)
+    pb = _Problem(shape, G, XR, K, n, XX, A, L, valid)
+    theta, iterations = _illinois(pb, _bracket(pb), moment_tol, max_iter)
+    return _scaled_solution(pb, theta, iterations)
+
+
+def max_track_pressure(
+    front_reaction: ArrayLike, rear_reaction: ArrayLike, front_area: ArrayLike, rear_area: ArrayLike
+) -> FloatArray:
+    """Peak pressure ``PMAX = R1/AINC(1)`` if ``R1 >= RBCK`` else ``RBCK/AINC(BCK)`` [psi].
+
+    SkidPC 2000 label 8440 (compares the reactions, not the pressures).
+
+    >>> float(max_track_pressure(6000, 3000, 300, 300))
+    20.0
+    """
+    R1, RB = _f(front_reaction), _f(rear_reaction)
+    return np.where(R1 >= RB, R1 / _f(front_area), RB / _f(rear_area))
+
+
+def sinkage_contact_length(
+    front_sinkage: ArrayLike, rear_sinkage: ArrayLike, track_length: ArrayLike
+) -> FloatArray:
+    """Contact length from the end sinkages [in], computed by SkidPC 2000 after the
+    results grid is written and never reported (B-10).
+
+    ``L`` if both ends are on (or both off) the ground, else
+    ``max(ZZ(1), ZZ(BCK))·L/(|ZZ(1)| + |ZZ(BCK)|)``.
+
+    >>> float(sinkage_contact_length(1.0, -1.0, 86))
+    43.0
+    """
+    z1, zb, L = _f(front_sinkage), _f(rear_sinkage), _f(track_length)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        partial = np.maximum(z1, zb) / ((np.abs(z1) + np.abs(zb)) / L)
+    return np.where(z1 * zb >= 0, L, partial)
