@@ -15,6 +15,8 @@ from typing import NamedTuple
 import numpy as np
 import numpy.typing as npt
 
+from .tracks.pressure import applied_moment
+
 ArrayLike = npt.ArrayLike
 FloatArray = npt.NDArray[np.float64]
 BoolArray = npt.NDArray[np.bool_]
@@ -67,13 +69,11 @@ def loaded_axle_loads(
     L = np.asarray(wheelbase, dtype=float)
     T = np.asarray(slope_rad, dtype=float)
     P1 = np.asarray(vertical, dtype=float)
-    P2 = np.asarray(tangential, dtype=float)
-    N1 = (
-        W * (L - np.asarray(cg_x, dtype=float)) * np.cos(T)
-        - W * np.asarray(cg_height, dtype=float) * np.sin(T)
-        - P1 * np.asarray(hitch_x, dtype=float)
-        - P2 * np.asarray(hitch_height, dtype=float)
-    ) / L
+    # N1·L balances the moment of the weight and the log forces about the rear axle:
+    # the tracked model's moment about a ground point, the CG Xc − L behind that axle.
+    # It is the numerator above with every sign flipped, which is exact in floating point.
+    cg_behind_rear = np.asarray(cg_x, dtype=float) - L
+    N1 = -applied_moment(W, cg_behind_rear, cg_height, hitch_x, hitch_height, P1, tangential, T) / L
     N2 = W * np.cos(T) + P1 - N1
     return AxleLoads(N1 + 2.0 * np.asarray(ballast_per_front_wheel, dtype=float), N2)
 
