@@ -6,10 +6,10 @@ Only light modules are imported here; each command imports what it needs when it
 from __future__ import annotations
 
 import sys
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from enum import StrEnum
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated
+from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 
@@ -103,13 +103,28 @@ def exit_for(trails: Sequence[Trail]) -> typer.Exit:
     return typer.Exit(EXIT_OK if all(t.result.ok for t in trails) else EXIT_MODEL_ERROR)
 
 
+def lazy_resolver(catalog: list[Path] | None) -> Callable[[str], dict[str, Any] | None]:
+    """``skidpc.catalogue.resolver(catalog)``, the catalogue module imported on the first
+    ``vehicle.preset`` (a scenario without one never loads the catalogue)."""
+    resolve: Callable[[str], dict[str, Any] | None] | None = None
+
+    def lookup(name: str) -> dict[str, Any] | None:
+        nonlocal resolve
+        if resolve is None:
+            from ..catalogue import resolver
+
+            resolve = resolver(catalog)
+        return resolve(name)
+
+    return lookup
+
+
 def load_all(files: list[Path], catalog: list[Path] | None = None) -> list[tuple[Path, Scenario]]:
     """Validate every file before anything is computed; exit 2 on the first bad one(s)."""
-    from ..catalogue import resolver
     from ..scenario import ScenarioError, load_scenario
 
     loaded, problems = [], []
-    presets = resolver(catalog)
+    presets = lazy_resolver(catalog)
     for f in files:
         try:
             loaded.append((f, load_scenario(f, presets)))

@@ -1,0 +1,94 @@
+"""Start-up time of the ``skidpc`` command against a bare ``import numpy, pydantic``.
+
+Every command should start at once (issue 10): ``skidpc --version`` and ``skidpc validate``
+within 0.1 s of a Python that only imports numpy and pydantic, ``skidpc run`` within
+0.2 s of it. Each command runs in a fresh subprocess, the runs interleaved, after one
+warm-up run each; the table shows the median wall time of ``--runs`` runs (default 10).
+
+    python benchmarks/bench_startup.py [--runs 10]
+
+Uses the installed ``skidpc`` console script (the one beside this interpreter, else the
+one on PATH), falling back to ``python -m skidpc.cli``. Exit status 1 when a target is
+missed or a command fails.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import shutil
+import statistics
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+EXAMPLE = "examples/cable_skidder.toml"
+
+
+def skidpc_command() -> list[str]:
+    """The console script users run: beside this interpreter, else on PATH."""
+    name = "skidpc.exe" if os.name == "nt" else "skidpc"
+    beside = Path(sys.executable).parent / name
+    if beside.exists():
+        return [str(beside)]
+    found = shutil.which("skidpc")
+    return [found] if found else [sys.executable, "-m", "skidpc.cli"]
+
+
+def wall_time(command: list[str]) -> float:
+    start = time.perf_counter()
+    done = subprocess.run(
+        command, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, check=False
+    )
+    elapsed = time.perf_counter() - start
+    if done.returncode != 0:
+        raise SystemExit(
+            f"{' '.join(command)} exited {done.returncode}:\n{done.stderr.decode(errors='replace')}"
+        )
+    return elapsed
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--runs", type=int, default=10, help="runs per command (median)")
+    args = parser.parse_args()
+    skidpc = skidpc_command()
+    baseline = ("python -c 'import numpy, pydantic'", None)
+    commands: dict[str, tuple[list[str], float | None]] = {
+        baseline[0]: ([sys.executable, "-c", "import numpy, pydantic"], None),
+        "skidpc --version": ([*skidpc, "--version"], 0.1),
+        f"skidpc validate {EXAMPLE}": ([*skidpc, "validate", EXAMPLE], 0.1),
+        f"skidpc run {EXAMPLE}": ([*skidpc, "run", EXAMPLE], 0.2),
+    }
+    times: dict[str, list[float]] = {name: [] for name in commands}
+    for command, _ in commands.values():  # warm-up: bytecode caches, file system
+        wall_time(command)
+    for _ in range(args.runs):
+        for name, (command, _) in commands.items():
+            times[name].append(wall_time(command))
+    medians = {name: statistics.median(t) for name, t in times.items()}
+    base = medians[baseline[0]]
+
+    print(f"skidpc start-up: median of {args.runs} runs each ({' '.join(skidpc)})")
+    width = max(len(name) for name in commands)
+    print(f"{'command':<{width}}  {'median s':>9}  {'- base s':>9}  {'target s':>9}  result")
+    failed = False
+    for name, (_, target) in commands.items():
+        median = medians[name]
+        if target is None:
+            print(f"{name:<{width}}  {median:9.3f}  {'(base)':>9}  {'':>9}")
+            continue
+        ok = median - base <= target
+        failed |= not ok
+        print(
+            f"{name:<{width}}  {median:9.3f}  {median - base:+9.3f}  "
+            f"{'≤ ' + format(target, '.1f'):>9}  {'pass' if ok else 'FAIL'}"
+        )
+    print("all targets met" if not failed else "some targets missed")
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
