@@ -194,3 +194,22 @@ def resolver(extra: list[Path] | None = None) -> Any:
         return dict(m.vehicle) if m else None
 
     return resolve
+
+
+def catalogue_json(machines: dict[str, Machine]) -> list[dict[str, Any]]:
+    """The catalogue as JSON-ready rows: the one shape of ``skidpc vehicles --format json``
+    and of the web app's ``/api/vehicles`` (weight and power in the catalogue's US units)."""
+    return [
+        {
+            "name": m.name,
+            "label": m.label,
+            "kind": m.kind,
+            "weight_lb": m.vehicle.get("weight"),
+            "engine_power_hp": m.vehicle.get("engine_power"),
+            "source": m.source,
+            "sources": m.sources,
+            "estimates": m.estimates,
+            "origin": m.origin,
+        }
+        for m in machines.values()
+    ]
