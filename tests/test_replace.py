@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
+import copy
 import json
+import random
+import tomllib
 from pathlib import Path
 from typing import Any
 
@@ -17,6 +20,7 @@ from skidpc.scenario import (
     ScenarioError,
     load_scenario,
     parse_path,
+    parse_text,
     scenario_json_schema,
     validate_scenario,
 )
@@ -190,3 +194,56 @@ def test_each_unit_declared_once() -> None:
         if field not in props:
             props = schema["RubberTiredSkidder"]["properties"]
         assert props[field]["x-unit"] == kind
+
+
+# ------------------------------------------------------------------ only ScenarioError
+_WEIRD: list[Any] = [
+    None, [], {}, "x", True, 0, -1, -0.0, 1e308, -1e308, 5e-324, float("nan"),
+    float("inf"), 10**400, [1, 2], {"a": 1}, "rigid", "full", "si", "forwarder", 100.0001,
+]  # fmt: skip
+
+
+def _mutated(rng: random.Random, data: Any) -> Any:
+    data = copy.deepcopy(data)
+    for _ in range(rng.randint(1, 4)):
+        spots: list[tuple[Any, Any]] = []
+        stack = [data]
+        while stack:
+            node = stack.pop()
+            keys = list(node) if isinstance(node, dict) else range(len(node))
+            for k in keys:
+                spots.append((node, k))
+                if isinstance(node[k], dict | list):
+                    stack.append(node[k])
+        node, key = rng.choice(spots)
+        if isinstance(node[key], float) and rng.random() < 0.3:
+            node[key] *= rng.choice([-1.0, 0.0, 1e300, 1e-300, 2.54, 0.3937])
+        elif isinstance(node, dict) and rng.random() < 0.2:
+            del node[key]
+        else:
+            node[key] = copy.deepcopy(rng.choice(_WEIRD))
+    return data
+
+
+@pytest.mark.parametrize("name", sorted(p.name for p in EXAMPLES.glob("*.toml")))
+def test_mutated_files_raise_only_scenario_errors_with_paths(name: str) -> None:
+    raw = tomllib.loads((EXAMPLES / name).read_text())
+    rng = random.Random(name)
+    for _ in range(300):
+        data = _mutated(rng, raw)
+        try:
+            validate_scenario(data, "f").to_us()
+        except ScenarioError as err:
+            assert err.problems and all(p and not p.startswith(":") for p in err.problems)
+
+
+def test_deep_or_unreadable_input_is_a_scenario_error(tmp_path: Path) -> None:
+    deep: Any = []
+    for _ in range(100_000):
+        deep = [deep]
+    with pytest.raises(ScenarioError, match="nested too deeply"):
+        validate_scenario({"vehicle": {}, "operation": {}, "segment": deep})
+    with pytest.raises(ScenarioError, match="nested too deeply"):
+        parse_text("[" * 100_000, "json")
+    with pytest.raises(ScenarioError, match="not valid TOML"):
+        parse_text("a = [", "toml")

@@ -140,17 +140,27 @@ def describe_error(err: Mapping[str, Any], raw: Mapping[str, Any]) -> str:
     return f"{path}{given}: {msg}"
 
 
+#: Deepest nesting a scenario has (``vehicle.gears[1].speed`` is 4 levels), with margin.
+MAX_DEPTH = 8
+
+
 def _find_non_finite(data: Any, loc: tuple[int | str, ...] = ()) -> list[str]:
-    """NaN/inf anywhere in the raw data (pydantic stops at the union otherwise)."""
+    """NaN/inf anywhere in the raw data (pydantic stops at the union otherwise), and
+    data nested deeper than any scenario (refused before it reaches pydantic)."""
     out: list[str] = []
-    if isinstance(data, float) and not math.isfinite(data):
-        out.append(f"{format_path(loc)} = {data!r}: must be a finite number (not NaN or infinity)")
-    elif isinstance(data, Mapping):
-        for k, v in data.items():
-            out += _find_non_finite(v, (*loc, k))
-    elif isinstance(data, list):
-        for i, v in enumerate(data):
-            out += _find_non_finite(v, (*loc, i))
+    stack: list[tuple[Any, tuple[int | str, ...]]] = [(data, loc)]
+    while stack:
+        value, at = stack.pop()
+        if isinstance(value, float) and not math.isfinite(value):
+            out.append(
+                f"{format_path(at)} = {value!r}: must be a finite number (not NaN or infinity)"
+            )
+        elif isinstance(value, Mapping | list) and len(at) >= MAX_DEPTH:
+            out.append(f"{format_path(at)}: nested too deeply for a scenario")
+        elif isinstance(value, Mapping):
+            stack += reversed([(v, (*at, k)) for k, v in value.items()])
+        elif isinstance(value, list):
+            stack += reversed([(v, (*at, i)) for i, v in enumerate(value)])
     return out
 
 

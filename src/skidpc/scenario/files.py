@@ -26,6 +26,8 @@ def parse_text(text: str, fmt: Literal["toml", "json"], source: str = "scenario"
         ) from None
     except tomllib.TOMLDecodeError as exc:
         raise ScenarioError(source, [f"not valid TOML: {exc}"]) from None
+    except RecursionError:
+        raise ScenarioError(source, [f"not a scenario: nested too deeply ({fmt})"]) from None
 
 
 def read_raw(path: Path) -> Any:

@@ -42,7 +42,7 @@ def _validate(raw: Any, source: str) -> Scenario:
         return _ADAPTER.validate_python(dict(raw))
     except ValidationError as exc:
         raise ScenarioError(source, _problems(exc, raw)) from None
-    except (ArithmeticError, ValueError, TypeError) as exc:  # a rule's arithmetic, never seen
+    except (ArithmeticError, ValueError, TypeError, RecursionError) as exc:  # never seen
         raise ScenarioError(source, [f"cannot be validated: {exc}"]) from None
 
 
