@@ -88,6 +88,8 @@ def _column(rng: np.random.Generator, sc: Scenario, path: str) -> np.ndarray:
             return rng.integers(-2, 9, ROWS)
         return rng.choice(np.array([0.0, 1.0, 2.5, 6.0, -1.0, np.nan, 2.0**60]), ROWS)
     b = float(base) if base else 5.0
+    if rng.random() < 0.15:  # whole numbers as an int column
+        return rng.integers(int(-0.3 * b) - 1, int(3 * b) + 2, ROWS)
     x = b * rng.uniform(-0.3, 3.0, ROWS)
     x = np.where(rng.random(ROWS) < 0.3, np.round(x), x)  # exact ties of the cross rules
     bounds = [v for v in (spec.gt, spec.ge, spec.lt, spec.le) if v is not None]
