@@ -26,6 +26,7 @@ from .values import ScenarioValues, require_us
 
 FloatArray = npt.NDArray[np.float64]
 IntArray = npt.NDArray[np.intp]
+BoolArray = npt.NDArray[np.bool_]
 ArrayLike = npt.ArrayLike
 MPH = 88.0  # ft/min per mph
 
@@ -151,39 +152,33 @@ def _check_inputs(a: dict[str, FloatArray], speeds: FloatArray, pulls: FloatArra
             )
 
 
-def _direction(
-    a: dict[str, FloatArray],
-    layout: tracks.TrackLayout,
-    speeds: FloatArray,
-    pulls: FloatArray,
-    T: FloatArray,
-    P1: FloatArray,
-    P2: FloatArray,
-    breakout_weight: FloatArray,
-) -> TrackedDirectionArrays:
-    """One direction of travel over every segment (model-notes §4 and §5)."""
-    W, L, b = a["weight"], a["track_length"], a["track_width"]
+def _reactions(
+    a: dict[str, FloatArray], layout: tracks.TrackLayout, gcw: FloatArray, xr: FloatArray
+) -> tuple[tracks.PressureDistribution, tracks.ReactionSolution, BoolArray, BoolArray]:
+    """Linear pressure distribution and the Bekker reaction solve (§4); the immobilized
+    and the search-failed masks."""
+    coarse = a["coarse"] != 0
+    dist = tracks.linear_pressure_distribution(gcw, xr, a["track_length"], a["track_width"])
+    immobile = ~(dist.contact_length > 0)
+    soil = {
+        k: np.where(coarse, tracks.BEKKER_SOIL["coarse"][k], tracks.BEKKER_SOIL["fine"][k])
+        for k in ("n", "kc", "k0")
+    }
+    kcbko = tracks.bekker_modulus(soil["kc"], soil["k0"], a["track_width"])
+    sol = tracks.solve_reactions(
+        gcw, np.where(immobile, np.nan, xr), layout.positions, layout.areas, kcbko, soil["n"]
+    )
+    return dist, sol, immobile, ~immobile & ~sol.converged
+
+
+def _soil_traction(
+    a: dict[str, FloatArray], layout: tracks.TrackLayout, gcw: FloatArray, cpavg: FloatArray
+) -> dict[str, FloatArray]:
+    """Traction coefficients of the track on fine-grained (NATO mobility index, VCI) or
+    coarse-grained soil (track numeric), per segment (§5)."""
+    b, L = a["track_width"], a["track_length"]
     coarse = a["coarse"] != 0
     flexible = a["flexible"] != 0
-
-    # §4 pressure distribution and reactions
-    gcw = tracks.gross_combined_weight(W, T, P1)
-    xr = tracks.resultant_location(
-        W, a["cg_x"], a["cg_height"], a["hitch_x"], a["hitch_height"], P1, P2, T
-    )
-    dist = tracks.linear_pressure_distribution(gcw, xr, L, b)
-    immobile = ~(dist.contact_length > 0)
-    soil_n = np.where(coarse, tracks.BEKKER_SOIL["coarse"]["n"], tracks.BEKKER_SOIL["fine"]["n"])
-    kc = np.where(coarse, tracks.BEKKER_SOIL["coarse"]["kc"], tracks.BEKKER_SOIL["fine"]["kc"])
-    k0 = np.where(coarse, tracks.BEKKER_SOIL["coarse"]["k0"], tracks.BEKKER_SOIL["fine"]["k0"])
-    kcbko = tracks.bekker_modulus(kc, k0, b)
-    sol = tracks.solve_reactions(
-        gcw, np.where(immobile, np.nan, xr), layout.positions, layout.areas, kcbko, soil_n
-    )
-    search_failed = ~immobile & ~sol.converged
-    cpavg = tracks.average_track_pressure(gcw, b, L)
-
-    # §5 NATO mobility: fine-grained soil
     wf = tracks.weight_factor(gcw)
     tf = tracks.track_factor(b)
     gf = tracks.grouser_factor(a["grouser_height"])
@@ -197,33 +192,73 @@ def _direction(
     dowpb_f = tracks.fine_drawbar_pull_coefficient(rcix, cpavg)
     rtowpb_f = tracks.fine_motion_resistance_coefficient(rcix, cpavg)
     fine = tracks.fine_traction(dowpb_f, rtowpb_f, cpavg, gcw)
-    # coarse-grained soil
     pit = tracks.coarse_track_numeric(a["cone_index"], b, L, gcw, flexible)
     dowpb_c = tracks.coarse_drawbar_pull_coefficient(pit)
     rtowpb_c = tracks.coarse_motion_resistance_coefficient(dowpb_c)
     coarse_t = tracks.coarse_traction(gcw, flexible)
-    dowpb = np.where(coarse, dowpb_c, dowpb_f)
-    rtowpb = np.where(coarse, rtowpb_c, rtowpb_f)
-    cf = np.where(coarse, coarse_t.correction, fine.correction)
-    tfor = np.where(coarse, coarse_t.tractive_effort, fine.tractive_effort)
+    return {
+        "mobility_index": np.where(coarse, np.nan, xmi),
+        "vehicle_cone_index": np.where(coarse, np.nan, vci),
+        "drawbar_pull": np.where(coarse, dowpb_c, dowpb_f),
+        "motion_resistance": np.where(coarse, rtowpb_c, rtowpb_f),
+        "correction": np.where(coarse, coarse_t.correction, fine.correction),
+        "tractive_effort": np.where(coarse, coarse_t.tractive_effort, fine.tractive_effort),
+    }
 
-    # resistances and theoretical velocity, two passes (B-12)
+
+def _two_passes(
+    a: dict[str, FloatArray],
+    speeds: FloatArray,
+    pulls: FloatArray,
+    gcw: FloatArray,
+    rtowpb: FloatArray,
+    fgrade: FloatArray,
+    P2: FloatArray,
+) -> dict[str, FloatArray]:
+    """Resistances and theoretical velocity, TheoreticalVelocity called twice (B-12): the
+    first pass with the internal resistance at a nominal speed, the second at the speed
+    the first pass found."""
     crinc = a["compaction_resistance_factor"]
-    fgrade = tracks.grade_resistance(W, T)
-    bo = logforces.breakout_force(P2, breakout_weight, T)
-    dp1 = pulls[:, 0]
     rs1 = tracks.internal_resistance(gcw, tracks.INTERNAL_RESISTANCE["first_pass_mph"])
     cr1 = tracks.compaction_resistance(rtowpb, gcw, rs1, crinc)
     resist1 = tracks.total_resistance(cr1, fgrade, P2)
-    power1 = resist1 > dp1
-    breakout1 = dp1 - cr1 - fgrade <= bo
     vt1 = tracks.theoretical_velocity(resist1, speeds, pulls)
     rs = tracks.internal_resistance(gcw, vt1)
     cr = tracks.compaction_resistance(rtowpb, gcw, rs, crinc)
     resist = tracks.total_resistance(cr, fgrade, P2)
-    power2 = resist > dp1
-    breakout2 = dp1 - cr - fgrade <= bo
     vt = tracks.theoretical_velocity(resist, speeds, pulls)
+    return {"cr1": cr1, "resist1": resist1, "rs": rs, "cr": cr, "resist": resist, "vt": vt}
+
+
+def _direction(
+    a: dict[str, FloatArray],
+    layout: tracks.TrackLayout,
+    speeds: FloatArray,
+    pulls: FloatArray,
+    T: FloatArray,
+    P1: FloatArray,
+    P2: FloatArray,
+    breakout_weight: FloatArray,
+) -> TrackedDirectionArrays:
+    """One direction of travel over every segment (model-notes §4 and §5)."""
+    W, coarse, flexible = a["weight"], a["coarse"] != 0, a["flexible"] != 0
+    # §4 pressure distribution and reactions, §5 soil–track traction
+    gcw = tracks.gross_combined_weight(W, T, P1)
+    xr = tracks.resultant_location(
+        W, a["cg_x"], a["cg_height"], a["hitch_x"], a["hitch_height"], P1, P2, T
+    )
+    dist, sol, immobile, search_failed = _reactions(a, layout, gcw, xr)
+    cpavg = tracks.average_track_pressure(gcw, a["track_width"], a["track_length"])
+    soil = _soil_traction(a, layout, gcw, cpavg)
+    rtowpb, cf, tfor = soil["motion_resistance"], soil["correction"], soil["tractive_effort"]
+
+    # resistances and theoretical velocity, two passes (B-12)
+    fgrade = tracks.grade_resistance(W, T)
+    bo = logforces.breakout_force(P2, breakout_weight, T)
+    dp1 = pulls[:, 0]
+    passes = _two_passes(a, speeds, pulls, gcw, rtowpb, fgrade, P2)
+    cr1, resist1, cr, rs, resist = (passes[k] for k in ("cr1", "resist1", "cr", "rs", "resist"))
+    vt = passes["vt"]
 
     # checks and slip
     R = cr + fgrade + P2 + rs
@@ -238,18 +273,8 @@ def _direction(
     slip = np.abs(raw)
     speed = tracks.actual_speed(vt, slip) * a["workpace"] / 100.0
 
-    failures = [
-        immobile,
-        search_failed,
-        power1,
-        breakout1,
-        power2,
-        breakout2,
-        traction,
-        breakout_traction,
-        spin,
-        slip_bad,
-    ]
+    power = [resist1 > dp1, dp1 - cr1 - fgrade <= bo, resist > dp1, dp1 - cr - fgrade <= bo]
+    failures = [immobile, search_failed, *power, traction, breakout_traction, spin, slip_bad]
     failure = np.select(failures, list(range(1, len(CHECKS) + 1)), 0).astype(np.intp)
     return TrackedDirectionArrays(
         gross_weight=gcw,
@@ -261,9 +286,9 @@ def _direction(
         force_residual=sol.forces,
         moment_residual=sol.moments,
         average_pressure=cpavg,
-        mobility_index=np.where(coarse, np.nan, xmi),
-        vehicle_cone_index=np.where(coarse, np.nan, vci),
-        drawbar_pull_coefficient=dowpb,
+        mobility_index=soil["mobility_index"],
+        vehicle_cone_index=soil["vehicle_cone_index"],
+        drawbar_pull_coefficient=soil["drawbar_pull"],
         motion_resistance_coefficient=rtowpb,
         correction=cf,
         tractive_effort=tfor,

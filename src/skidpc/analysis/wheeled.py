@@ -156,26 +156,78 @@ class WheeledSegments:
     min_speed: FloatArray  # mph, the lowest usable speed (broadcast over the segments)
 
 
-def wheeled_segments(x: WheeledInputs) -> WheeledSegments:
-    """Mobility of wheeled machines over segments, all as arrays (model-notes Part A §2–§3.5)."""
+@dataclass(frozen=True)
+class _Axles:
+    """Traction terms of the front axle and the rear axle or bogie in one direction of
+    travel (model-notes §3.3, §3.4); loads NaN where the machine is unstable."""
+
+    front: FloatArray  # N1 / N5 [lb]
+    rear: FloatArray  # N2 / N6 [lb]
+    front_numeric: FloatArray  # C2 / C5
+    rear_numeric: FloatArray  # C3 / C6
+    front_ratio: FloatArray  # load over rated load
+    rear_ratio: FloatArray
+    front_resistance: FloatArray  # R5 / R7
+    rear_resistance: FloatArray  # R6 / R8
+
+    def pull(self, S: FloatArray) -> FloatArray:
+        """Net traction ``PP`` of both axles at slip S [lb]."""
+        front = self.front * (
+            tires.gross_thrust_coefficient(self.front_numeric, S, self.front_ratio)
+            - self.front_resistance
+        )
+        return front + self.rear * (
+            tires.gross_thrust_coefficient(self.rear_numeric, S, self.rear_ratio)
+            - self.rear_resistance
+        )
+
+    def rolling_resistance(self) -> FloatArray:
+        """``N_front·R_front + N_rear·R_rear`` [lb]."""
+        return self.front * self.front_resistance + self.rear * self.rear_resistance
+
+
+def _axles(
+    front: FloatArray, rear: FloatArray, a: dict[str, FloatArray], rated: tuple[Any, Any]
+) -> tuple[_Axles, npt.NDArray[np.bool_], npt.NDArray[np.bool_]]:
+    """The axles' traction terms and the two instability checks (N_front < 100,
+    N_rear <= 0) of one direction; ``rated`` = (front tire, rear tire or bogie pair) [lb]."""
+    bogie = a["bogie"] != 0
+    C1, B1, D1 = a["cone_index"], a["width"], a["diameter"]
+    fail_front = front < 100
+    fail_rear = ~fail_front & (rear <= 0)
+    Nf = np.where(fail_front | fail_rear, np.nan, front)  # guard the numerics below
+    Nr = np.where(fail_front | fail_rear, np.nan, rear)
+    Cf = tires.freitag_numeric(C1, B1, D1, Nf * 0.5)
+    Cr = np.where(bogie, C1 * 2 * B1 * D1 / (Nr * 0.5), C1 * B1 * D1 / (Nr * 0.5))
+    lf = Nf * 0.5 / rated[0]
+    lr = Nr * 0.5 / rated[1]
+    Rf = tires.motion_resistance_coefficient(Cf, lf)
+    Rr = tires.motion_resistance_coefficient(Cr, lr)
+    return _Axles(Nf, Nr, Cf, Cr, lf, lr, Rf, Rr), fail_front, fail_rear
+
+
+def _flat(x: WheeledInputs) -> tuple[dict[str, FloatArray], tuple[int, ...]]:
+    """Every input broadcast against the others and flattened, with the common shape."""
     arrays = np.broadcast_arrays(
         *(np.asarray(getattr(x, f), dtype=float) for f in WheeledInputs.__dataclass_fields__)
     )
     a = dict(zip(WheeledInputs.__dataclass_fields__, (np.ravel(v) for v in arrays), strict=True))
-    shape = arrays[0].shape
+    return a, arrays[0].shape
+
+
+def wheeled_segments(x: WheeledInputs) -> WheeledSegments:
+    """Mobility of wheeled machines over segments, all as arrays (model-notes Part A §2–§3.5)."""
+    a, shape = _flat(x)
     bogie = a["bogie"] != 0
     W, L, Xc, Yc, Yp = a["weight"], a["wheelbase"], a["cg_x"], a["cg_height"], a["hitch_height"]
-    B = a["ballast_per_front_wheel"]
-    D1, B1 = a["diameter"], a["width"]
-    Wt = a["turn_weight"]
-    C1 = a["cone_index"]
+    B, Wt = a["ballast_per_front_wheel"], a["turn_weight"]
     T = logforces.slope_angle(a["slope"])
     h1 = a["driveline_efficiency"] / 100.0 * a["engine_power"]
-    WR1 = tires.rated_tire_load(a["front_inflation"], B1, a["rim_diameter"])
-    WR2 = tires.rated_tire_load(a["rear_inflation"], B1, a["rim_diameter"])
+    WR1 = tires.rated_tire_load(a["front_inflation"], a["width"], a["rim_diameter"])
+    WR2 = tires.rated_tire_load(a["rear_inflation"], a["width"], a["rim_diameter"])
     Xp = np.where(bogie, -a["hitch_x"], a["hitch_x"])
     rear_tires = np.where(bogie, 4.0, 2.0)  # tires sharing the rear load
-    WR2_rear = np.where(bogie, 2.0 * WR2, WR2)  # seed's "N2*0.5/(2*WR2)" per bogie tire
+    rated = (WR1, np.where(bogie, 2.0 * WR2, WR2))  # seed's "N2*0.5/(2*WR2)" per bogie tire
 
     # 3.1 log forces
     model = a["log_model"]
@@ -185,79 +237,32 @@ def wheeled_segments(x: WheeledInputs) -> WheeledSegments:
     )
     maxtens = np.where(model == 2, np.nan, logforces.winch_tension(P1, P2, Wt, T))
 
-    # 3.2 loaded axle loads and checks
+    # 3.2 loaded axle loads and checks, 3.3 loaded traction
     N1, N2 = traction.loaded_axle_loads(W, L, Xc, Yc, Xp, Yp, P1, P2, T, B)
-    fail_front = N1 < 100
-    fail_rear = ~fail_front & (N2 <= 0)
+    out, fail_front, fail_rear = _axles(N1, N2, a, rated)
     fail_tire = (N1 / 2 > WR1) | (N2 / rear_tires > WR2)
-    N1s = np.where(fail_front | fail_rear, np.nan, N1)  # guard the numerics below
-    N2s = np.where(fail_front | fail_rear, np.nan, N2)
-
-    def freitag_rear(N: FloatArray) -> FloatArray:
-        return np.where(bogie, C1 * 2 * B1 * D1 / (N * 0.5), C1 * B1 * D1 / (N * 0.5))
-
-    # 3.3 loaded traction
-    C2 = tires.freitag_numeric(C1, B1, D1, N1s * 0.5)
-    C3 = freitag_rear(N2s)
-    lr1 = N1s * 0.5 / WR1
-    lr2 = N2s * 0.5 / WR2_rear
-    R5 = tires.motion_resistance_coefficient(C2, lr1)
-    R6 = tires.motion_resistance_coefficient(C3, lr2)
     demand = traction.BREAKOUT_FACTOR * P2 + W * np.sin(T)
-
-    def pull(
-        S: FloatArray,
-        C_f: FloatArray,
-        C_r: FloatArray,
-        Nf: FloatArray,
-        Nr: FloatArray,
-        Rf: FloatArray,
-        Rr: FloatArray,
-        lf: FloatArray,
-        lr: FloatArray,
-    ) -> FloatArray:
-        """Net traction ``PP`` of front and rear axles at slip S [lb]."""
-        front = Nf * (tires.gross_thrust_coefficient(C_f, S, lf) - Rf)
-        return front + Nr * (tires.gross_thrust_coefficient(C_r, S, lr) - Rr)
-
     n = N1.size
-    loaded = traction.slip_search(lambda S: pull(S, C2, C3, N1s, N2s, R5, R6, lr1, lr2) - demand, n)
-    S_last = traction.last_coarse_slip()
-    PP_last = pull(np.full(n, S_last), C2, C3, N1s, N2s, R5, R6, lr1, lr2)
+    loaded = traction.slip_search(lambda S: out.pull(S) - demand, n)
+    PP_last = out.pull(np.full(n, traction.last_coarse_slip()))
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         C4 = (demand - PP_last) / demand * 100.0
-    S = loaded.slip
-    resistance = N1s * R5 + N2s * R6 + P2 + (W + 2 * B) * np.sin(T)
-    V2 = traction.travel_speed(a["workpace"], S, h1, resistance)
+    resistance = out.rolling_resistance() + P2 + (W + 2 * B) * np.sin(T)
+    V2 = traction.travel_speed(a["workpace"], loaded.slip, h1, resistance)
 
     # 3.4 unloaded return trip
     N5, N6 = traction.unloaded_axle_loads(W, L, Xc, Yc, T, B)
-    fail_front_u = N5 < 100
-    fail_rear_u = ~fail_front_u & (N6 <= 0)
-    N5s = np.where(fail_front_u | fail_rear_u, np.nan, N5)
-    N6s = np.where(fail_front_u | fail_rear_u, np.nan, N6)
-    C5 = tires.freitag_numeric(C1, B1, D1, N5s * 0.5)
-    C6 = freitag_rear(N6s)
-    lr5 = N5s * 0.5 / WR1
-    lr6 = N6s * 0.5 / WR2_rear
-    R7 = tires.motion_resistance_coefficient(C5, lr5)
-    R8 = tires.motion_resistance_coefficient(C6, lr6)
+    back, fail_front_u, fail_rear_u = _axles(N5, N6, a, rated)
     climb = W * np.sin(-T)
-    unloaded = traction.slip_search(
-        lambda S1: pull(S1, C5, C6, N5s, N6s, R7, R8, lr5, lr6) - climb, n
-    )
-    S1 = unloaded.slip
+    unloaded = traction.slip_search(lambda S1: back.pull(S1) - climb, n)
     V3 = traction.travel_speed(
-        a["workpace"], S1, h1, N5s * R7 + N6s * R8 + (W + 2 * B) * np.sin(-T)
+        a["workpace"], unloaded.slip, h1, back.rolling_resistance() + (W + 2 * B) * np.sin(-T)
     )
 
     # 3.5 speed limits, sinkage, contact stress
     V4 = a["min_speed"] * MPH
-    S3 = a["max_speed"] * MPH
-    V2 = traction.capped_speed(V2, S3)
-    V3 = traction.capped_speed(V3, S3)
-    too_slow = (V2 < V4) | (V3 < V4)
-    sinks = tires.excessive_sinkage(D1, C3)
+    V2 = traction.capped_speed(V2, a["max_speed"] * MPH)
+    V3 = traction.capped_speed(V3, a["max_speed"] * MPH)
     failures = [
         fail_front,
         fail_rear,
@@ -266,33 +271,32 @@ def wheeled_segments(x: WheeledInputs) -> WheeledSegments:
         fail_front_u,
         fail_rear_u,
         unloaded.failed,
-        too_slow,
-        sinks,
+        (V2 < V4) | (V3 < V4),
+        tires.excessive_sinkage(a["diameter"], out.rear_numeric),
     ]
-    failure = np.select(failures, list(range(1, len(CHECKS) + 1)), 0)
-    return WheeledSegments(
-        log_normal_force=q.reshape(shape),
-        log_tangential_force=P2.reshape(shape),
-        winch_tension=maxtens.reshape(shape),
-        front_load=N1.reshape(shape),
-        rear_load=N2.reshape(shape),
-        unloaded_front_load=N5.reshape(shape),
-        unloaded_rear_load=N6.reshape(shape),
-        slip=S.reshape(shape),
-        unloaded_slip=S1.reshape(shape),
-        speed=(V2 / MPH).reshape(shape),
-        unloaded_speed=(V3 / MPH).reshape(shape),
-        contact_stress_front=tires.mean_contact_stress(
-            a["front_inflation"], a["ply_rating"]
-        ).reshape(shape),
-        contact_stress_rear=tires.mean_contact_stress(a["rear_inflation"], a["ply_rating"]).reshape(
-            shape
-        ),
-        travel_time=production.segment_travel_time(a["distance"], V2, V3).reshape(shape),
-        failure=failure.reshape(shape),
-        capacity_excess=C4.reshape(shape),
-        min_speed=a["min_speed"].reshape(shape),
+    result = WheeledSegments(
+        log_normal_force=q,
+        log_tangential_force=P2,
+        winch_tension=maxtens,
+        front_load=N1,
+        rear_load=N2,
+        unloaded_front_load=N5,
+        unloaded_rear_load=N6,
+        slip=loaded.slip,
+        unloaded_slip=unloaded.slip,
+        speed=V2 / MPH,
+        unloaded_speed=V3 / MPH,
+        contact_stress_front=tires.mean_contact_stress(a["front_inflation"], a["ply_rating"]),
+        contact_stress_rear=tires.mean_contact_stress(a["rear_inflation"], a["ply_rating"]),
+        travel_time=production.segment_travel_time(a["distance"], V2, V3),
+        failure=np.select(failures, list(range(1, len(CHECKS) + 1)), 0),
+        capacity_excess=C4,
+        min_speed=a["min_speed"],
     )
+    return WheeledSegments(**{f: getattr(result, f).reshape(shape) for f in _SEGMENT_FIELDS})
+
+
+_SEGMENT_FIELDS = tuple(WheeledSegments.__dataclass_fields__)
 
 
 def _require_arch_geometry(
