@@ -53,9 +53,10 @@ def arch_fits(hitch_height: Any, log_length: Any, units: UnitSystem, *, tracked:
     The one rule is :func:`skidpc.models.logforces.arch_geometry_valid`, shared with the
     analyses; this only converts the file's units to inches and feet.
     """
-    hitch_in = input_to_us(hitch_height, "machine_length", units)
-    log_ft = input_to_us(log_length, "trail_length", units)
-    return np.asarray(arch_geometry_valid(hitch_in, log_ft, wheeled=not tracked))
+    with np.errstate(all="ignore"):  # a length that overflows once in feet: refused
+        hitch_in = input_to_us(hitch_height, "machine_length", units)
+        log_ft = input_to_us(log_length, "trail_length", units)
+        return np.asarray(arch_geometry_valid(hitch_in, log_ft, wheeled=not tracked))
 
 
 def arch_terms(
@@ -63,10 +64,11 @@ def arch_terms(
 ) -> tuple[float, float, float]:
     """(offset, H, x) of the arch rule [ft], for the message of a refused geometry."""
     offset = 1.4 if tracked else 1.0
-    hitch_in = input_to_us(hitch_height, "machine_length", units)
-    log_ft = input_to_us(log_length, "trail_length", units)
-    H = float(hook_height(hitch_in, offset))
-    x = float(arch_span(log_ft, wheeled=not tracked))
+    with np.errstate(all="ignore"):
+        hitch_in = input_to_us(hitch_height, "machine_length", units)
+        log_ft = input_to_us(log_length, "trail_length", units)
+        H = float(hook_height(hitch_in, offset))
+        x = float(arch_span(log_ft, wheeled=not tracked))
     return offset, H, x
 
 

@@ -10,6 +10,7 @@ kind into the JSON Schema (``x-unit``) and the ``[US | SI]`` suffix of its descr
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from typing import Annotated, Any, Literal, Self
 
@@ -315,6 +316,11 @@ class Scenario(StrictModel):
             offset, H, x = rules.arch_terms(
                 v.hitch_height, op.log_length, self.units, tracked=self.is_tracked
             )
+            if not math.isfinite(x):
+                raise ValueError(
+                    f"operation.log_length ({op.log_length:g}) is too large: it overflows "
+                    "once converted to feet"
+                )
             raise ValueError(
                 f"operation.log_length ({op.log_length:g}) is too short for the hitch height "
                 f"({v.hitch_height:g}): the arch log model needs |H| < x with "
