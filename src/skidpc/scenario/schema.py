@@ -26,13 +26,6 @@ from .rules import (
     DEFAULT_WORKPACE,
 )
 
-__all__ = [
-    "DEFAULT_MAX_SPEED",
-    "DEFAULT_MIN_SPEED",
-    "DEFAULT_SKID_RESISTANCE",
-    "DEFAULT_WORKPACE",
-]
-
 WHEELED_KINDS = ("rubber_tired_skidder", "forwarder", "clambunk_skidder")
 TRACKED_KINDS = ("tracked_skidder",)
 VEHICLE_KINDS = TRACKED_KINDS + WHEELED_KINDS
