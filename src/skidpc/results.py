@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import json
 import math
-from typing import Any, Literal, NamedTuple
+from typing import Any, ClassVar, Literal, NamedTuple, Self
 
 from pydantic import BaseModel, ConfigDict, PrivateAttr
 
@@ -96,7 +96,29 @@ def _word(template: str, values: dict[str, Measure | str | int], system: UnitSys
     )
 
 
-class WheeledDirection(BaseModel):
+class Quantities(BaseModel):
+    """A result table whose fields' output unit kinds (:data:`skidpc.units.OUTPUT_UNITS`)
+    are declared once, in ``UNITS``; :meth:`converted` scales exactly those fields."""
+
+    UNITS: ClassVar[dict[str, str]] = {}
+
+    def converted(self, system: UnitSystem) -> Self:
+        """The same values (US units) in ``system``; fields without a unit unchanged."""
+        update: dict[str, Any] = {}
+        for name, kind in self.UNITS.items():
+            value = getattr(self, name)
+            update[name] = None if value is None else value * output_factor(kind, system)
+        return self.model_copy(update=update)
+
+
+class WheeledDirection(Quantities):
+    UNITS: ClassVar[dict[str, str]] = {
+        "speed": "speed",
+        "front_load": "force",
+        "rear_load": "force",
+        "contact_stress_front": "pressure",
+        "contact_stress_rear": "pressure",
+    }
     speed: float
     slip: float
     front_load: float
@@ -105,7 +127,13 @@ class WheeledDirection(BaseModel):
     contact_stress_rear: float
 
 
-class TrackedDirection(BaseModel):
+class TrackedDirection(Quantities):
+    UNITS: ClassVar[dict[str, str]] = {
+        "speed": "speed",
+        "resultant_location": "machine_length",
+        "contact_length": "machine_length",
+        "max_pressure": "pressure",
+    }
     speed: float
     slip: float
     resultant_location: float
@@ -113,7 +141,14 @@ class TrackedDirection(BaseModel):
     max_pressure: float
 
 
-class SegmentResult(BaseModel):
+class SegmentResult(Quantities):
+    UNITS: ClassVar[dict[str, str]] = {
+        "distance": "trail_length",
+        "cone_index": "pressure",
+        "log_normal_force": "force",
+        "log_tangential_force": "force",
+        "winch_tension": "force",
+    }
     index: int
     distance: float
     slope: float
@@ -124,8 +159,18 @@ class SegmentResult(BaseModel):
     loaded: WheeledDirection | TrackedDirection
     unloaded: WheeledDirection | TrackedDirection
 
+    def converted(self, system: UnitSystem) -> Self:
+        out = super().converted(system)
+        return out.model_copy(
+            update={
+                "loaded": self.loaded.converted(system),
+                "unloaded": self.unloaded.converted(system),
+            }
+        )
 
-class Summary(BaseModel):
+
+class Summary(Quantities):
+    UNITS: ClassVar[dict[str, str]] = {"turn_weight": "mass"}
     turn_weight: float
     turn_time: float
     production_mbf_per_hour: float
@@ -135,7 +180,8 @@ class Summary(BaseModel):
     travel_time: float | None = None  # skidpc addition: turn time without the terminal time
 
 
-class RutResult(BaseModel):
+class RutResult(Quantities):
+    UNITS: ClassVar[dict[str, str]] = {"end_rut_depth": "machine_length"}
     index: int
     passes: int
     passes_exceed_limit: bool
@@ -157,71 +203,18 @@ class RunResult(BaseModel):
         return next((d for d in self.diagnostics if d.severity == "error"), None)
 
     def in_units(self, system: UnitSystem) -> RunResult:
-        """This result (computed in US units) with every quantity in ``system``."""
+        """This result (computed in US units) with every quantity in ``system`` and every
+        message worded in it."""
         if system == self.units:
             return self
         if self.units != "us":
             raise ValueError("results are converted from US units only")
-        force = output_factor("force", system)
-        length = output_factor("machine_length", system)
-        trail = output_factor("trail_length", system)
-        pressure = output_factor("pressure", system)
-        speed = output_factor("speed", system)
-        mass = output_factor("mass", system)
-
-        def scale(v: float | None, f: float) -> float | None:
-            return None if v is None else v * f
-
-        def direction(
-            d: WheeledDirection | TrackedDirection,
-        ) -> WheeledDirection | TrackedDirection:
-            if isinstance(d, WheeledDirection):
-                return WheeledDirection(
-                    speed=d.speed * speed,
-                    slip=d.slip,
-                    front_load=d.front_load * force,
-                    rear_load=d.rear_load * force,
-                    contact_stress_front=d.contact_stress_front * pressure,
-                    contact_stress_rear=d.contact_stress_rear * pressure,
-                )
-            return TrackedDirection(
-                speed=d.speed * speed,
-                slip=d.slip,
-                resultant_location=d.resultant_location * length,
-                contact_length=d.contact_length * length,
-                max_pressure=d.max_pressure * pressure,
-            )
-
-        segments = [
-            SegmentResult(
-                index=s.index,
-                distance=s.distance * trail,
-                slope=s.slope,
-                cone_index=s.cone_index * pressure,
-                log_normal_force=scale(s.log_normal_force, force),
-                log_tangential_force=s.log_tangential_force * force,
-                winch_tension=scale(s.winch_tension, force),
-                loaded=direction(s.loaded),
-                unloaded=direction(s.unloaded),
-            )
-            for s in self.segments
-        ]
-        summary = None
-        if self.summary is not None:
-            summary = self.summary.model_copy(
-                update={"turn_weight": self.summary.turn_weight * mass}
-            )
-        rut = None
-        if self.rut is not None:
-            rut = [
-                r.model_copy(update={"end_rut_depth": r.end_rut_depth * length}) for r in self.rut
-            ]
         return self.model_copy(
             update={
                 "units": system,
-                "segments": segments,
-                "summary": summary,
-                "rut": rut,
+                "segments": [s.converted(system) for s in self.segments],
+                "summary": None if self.summary is None else self.summary.converted(system),
+                "rut": None if self.rut is None else [r.converted(system) for r in self.rut],
                 "diagnostics": [d.in_units(system) for d in self.diagnostics],
             }
         )

@@ -82,6 +82,25 @@ def rut_clearance_error(
 
 
 _EXTRAPOLATION = "treat this segment's rut depth as an extrapolation"
+#: (code, quoted field, unit kind, fitted range key, message) of each range warning.
+_RANGE_WARNINGS = (
+    (
+        "rut_cone_index_out_of_range",
+        "ci",
+        "pressure",
+        "cone_index_psi",
+        "Rut depth, segment {j}: cone index {ci} is outside the range the rut model was "
+        "fitted on (80–240 psi, 552–1655 kPa)",
+    ),
+    (
+        "rut_slash_out_of_range",
+        "slash",
+        "slash",
+        "slash_tons_per_acre",
+        "Rut depth, segment {j}: slash {slash} is outside the range the rut model was "
+        "fitted on (0–18 tons/acre, 0–40 t/ha)",
+    ),
+)
 
 
 def rut_range_warnings(
@@ -89,34 +108,17 @@ def rut_range_warnings(
 ) -> list[Diagnostic]:
     """Warnings where the inputs leave the range Wronski and Humphreys fitted (80–240 psi,
     0–18 tons/acre; :data:`skidpc.models.rut.FITTED_RANGE`)."""
-    ci_lo, ci_hi = FITTED_RANGE["cone_index_psi"]
-    sl_lo, sl_hi = FITTED_RANGE["slash_tons_per_acre"]
     out: list[Diagnostic] = []
-    for j, (ci, slash) in enumerate(zip(cone_index_psi, slash_tons_acre, strict=True), start=1):
-        if not ci_lo <= ci <= ci_hi:
-            out.append(
-                Diagnostic.worded(
-                    "warning",
-                    "rut_cone_index_out_of_range",
-                    j,
-                    "Rut depth, segment {j}: cone index {ci} is outside the range the rut "
-                    "model was fitted on (80–240 psi, 552–1655 kPa)",
-                    _EXTRAPOLATION,
-                    j=j,
-                    ci=Measure(ci, "pressure", ".4g", ".4g"),
+    for j, values in enumerate(zip(cone_index_psi, slash_tons_acre, strict=True), start=1):
+        for value, (code, name, kind, fitted, template) in zip(
+            values, _RANGE_WARNINGS, strict=True
+        ):
+            low, high = FITTED_RANGE[fitted]
+            if not low <= value <= high:
+                quoted = Measure(value, kind, ".4g", ".4g")
+                out.append(
+                    Diagnostic.worded(
+                        "warning", code, j, template, _EXTRAPOLATION, j=j, **{name: quoted}
+                    )
                 )
-            )
-        if not sl_lo <= slash <= sl_hi:
-            out.append(
-                Diagnostic.worded(
-                    "warning",
-                    "rut_slash_out_of_range",
-                    j,
-                    "Rut depth, segment {j}: slash {slash} is outside the range the rut "
-                    "model was fitted on (0–18 tons/acre, 0–40 t/ha)",
-                    _EXTRAPOLATION,
-                    j=j,
-                    slash=Measure(slash, "slash", ".4g", ".4g"),
-                )
-            )
     return out

@@ -441,18 +441,13 @@ class TrackedModel:
     checks = CHECKS
     tracked = True
 
-    def inputs(self, values: ScenarioValues) -> TrackedInputs:
-        return inputs_from_scenario(values)
-
-    def segments(self, inputs: TrackedInputs) -> TrackedSegments:
-        return tracked_segments(inputs)
+    inputs = staticmethod(inputs_from_scenario)
+    segments = staticmethod(tracked_segments)
+    pass_ruts = staticmethod(tracked_pass_ruts)
 
     def clearance(self, values: ScenarioValues) -> Any:
         """The machine's minimum ground clearance [in] (model-notes Part B §7)."""
         return np.asarray(values.scalar("vehicle", "min_clearance"), dtype=float)
-
-    def pass_ruts(self, values: ScenarioValues, segments: TrackedSegments) -> FloatArray:
-        return tracked_pass_ruts(values, segments)
 
     def directions(
         self, r: TrackedSegments, v: int, j: int

@@ -87,32 +87,27 @@ class ScenarioValues:
         """A segment field over the segments: ``(S,)``, or ``(V, S)`` in a sweep (an absent
         optional value, such as ``max_rut_depth``, is NaN)."""
         values = [getattr(s, name) for s in self.scenario.segment]
-        base = np.array([np.nan if v is None else v for v in values])
-        if self.variants is None:
-            return base
-        out = np.broadcast_to(base, (self.variants, base.size)).copy()
-        for (section, key, index), col in self.columns.items():
-            if section == "segment" and key == name:
-                if index == "*":
-                    out[:] = col[:, None]
-                else:
-                    out[:, int(index)] = col  # type: ignore[arg-type]
-        return out
+        return self._listed("segment", name, np.array([np.nan if v is None else v for v in values]))
 
     def gears(self, name: str) -> npt.NDArray[np.float64]:
         """A gear field over the gears: ``(G,)``, or ``(V, 1, G)`` in a sweep."""
         gears = getattr(self.scenario.vehicle, "gears", [])
         base = np.array([getattr(g, name) for g in gears], dtype=float)
+        out = self._listed("gears", name, base)
+        return out if self.variants is None else out[:, None, :]
+
+    def _listed(self, section: str, name: str, base: npt.NDArray[Any]) -> npt.NDArray[Any]:
+        """``base`` (one value per segment or gear) with the swept columns of ``name``
+        written in: ``(V, len(base))``, or ``base`` itself when nothing is swept."""
         if self.variants is None:
             return base
         out = np.broadcast_to(base, (self.variants, base.size)).copy()
-        for (section, key, index), col in self.columns.items():
-            if section == "gears" and key == name:
-                if index == "*":
-                    out[:] = col[:, None]
-                else:
-                    out[:, int(index)] = col  # type: ignore[arg-type]
-        return out[:, None, :]
+        for (where, key, index), col in self.columns.items():
+            if where == section and key == name:
+                out[:, slice(None) if index == "*" else int(index)] = (  # type: ignore[arg-type]
+                    col[:, None] if index == "*" else col
+                )
+        return out
 
     # ---- derived, shared by every machine model
     @property

@@ -362,18 +362,13 @@ class WheeledModel:
     checks = CHECKS
     tracked = False
 
-    def inputs(self, values: ScenarioValues) -> WheeledInputs:
-        return inputs_from_scenario(values)
-
-    def segments(self, inputs: WheeledInputs) -> WheeledSegments:
-        return wheeled_segments(inputs)
+    inputs = staticmethod(inputs_from_scenario)
+    segments = staticmethod(wheeled_segments)
+    pass_ruts = staticmethod(wheeled_pass_ruts)
 
     def clearance(self, values: ScenarioValues) -> Any:
         """Half the tire diameter [in] (model-notes A-22)."""
         return np.asarray(values.scalar("tires", "diameter"), dtype=float) / 2.0
-
-    def pass_ruts(self, values: ScenarioValues, segments: WheeledSegments) -> FloatArray:
-        return wheeled_pass_ruts(values, segments)
 
     def directions(
         self, r: WheeledSegments, v: int, j: int
