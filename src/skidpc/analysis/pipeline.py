@@ -10,6 +10,7 @@ line of it, so they give the same numbers.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, fields, is_dataclass
 from typing import Any, Protocol
 
@@ -61,6 +62,21 @@ class MachineModel(Protocol):
 
     def error(self, segments: Any, values: ScenarioValues, v: int, j: int) -> Diagnostic:
         """The diagnostic of the first failing check of segment ``j`` of variant ``v``."""
+
+
+class ArrayModel:
+    """Base of the machine models: the family's checks and its array core's functions."""
+
+    def __init__(
+        self,
+        checks: tuple[diag.Check, ...],
+        tracked: bool,
+        inputs: Callable[[ScenarioValues], Any],
+        segments: Callable[[Any], Any],
+        pass_ruts: Callable[[ScenarioValues, Any], FloatArray],
+    ) -> None:
+        self.checks, self.tracked = checks, tracked
+        self.inputs, self.segments, self.pass_ruts = inputs, segments, pass_ruts
 
 
 def machine_model(sc: Scenario) -> MachineModel:

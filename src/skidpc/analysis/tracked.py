@@ -21,8 +21,9 @@ from ..models.rut import track_rut_per_pass
 from ..results import Diagnostic, RunResult, TrackedDirection
 from ..scenario import Scenario
 from .diagnostics import Direction
+from .pipeline import ArrayModel
 from .tracked_checks import CHECKS, SUGGESTIONS
-from .values import ScenarioValues, require_us
+from .values import LoadAndProfile, ScenarioValues, require_us
 
 FloatArray = npt.NDArray[np.float64]
 IntArray = npt.NDArray[np.intp]
@@ -37,7 +38,7 @@ __all__ += ["track_rut_per_pass", "tracked_pass_ruts"]
 
 
 @dataclass(frozen=True)
-class TrackedInputs:
+class TrackedInputs(LoadAndProfile):
     """Machine, load and segment inputs in US units; any field may be an array (broadcast).
 
     ``gear_speed`` and ``gear_pull`` carry a trailing gear axis (lowest gear first; NaN
@@ -63,15 +64,6 @@ class TrackedInputs:
     compaction_resistance_factor: ArrayLike
     gear_speed: ArrayLike  # mph, (..., gears)
     gear_pull: ArrayLike  # lb, (..., gears)
-    turn_weight: ArrayLike  # lb
-    log_length: ArrayLike  # ft
-    butt_first: ArrayLike  # bool
-    log_model: ArrayLike  # 0 arch, 1 ground skidding, 2 full suspension (LOG_MODELS)
-    skid_resistance: ArrayLike
-    workpace: ArrayLike  # %
-    distance: ArrayLike  # ft
-    slope: ArrayLike  # %
-    cone_index: ArrayLike  # psi
     coarse: ArrayLike  # bool: soil "coarse"
     multiple: ArrayLike  # bool: traffic "multiple"
 
@@ -435,15 +427,11 @@ def tracked_pass_ruts(sc: Scenario | ScenarioValues, r: TrackedSegments) -> Floa
     )
 
 
-class TrackedModel:
+class TrackedModel(ArrayModel):
     """The tracked skidder (crawler, model-notes Part B), for the pipeline."""
 
-    checks = CHECKS
-    tracked = True
-
-    inputs = staticmethod(inputs_from_scenario)
-    segments = staticmethod(tracked_segments)
-    pass_ruts = staticmethod(tracked_pass_ruts)
+    def __init__(self) -> None:
+        super().__init__(CHECKS, True, inputs_from_scenario, tracked_segments, tracked_pass_ruts)
 
     def clearance(self, values: ScenarioValues) -> Any:
         """The machine's minimum ground clearance [in] (model-notes Part B §7)."""

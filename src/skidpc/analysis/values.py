@@ -34,6 +34,22 @@ from ..scenario import (
 Location = tuple[str, str, int | str | None]
 
 
+@dataclass(frozen=True)
+class LoadAndProfile:
+    """The load and trail inputs of every machine model's array core (US units; any
+    field may be an array, broadcast against the others)."""
+
+    turn_weight: npt.ArrayLike  # lb
+    log_length: npt.ArrayLike  # ft
+    butt_first: npt.ArrayLike  # bool
+    log_model: npt.ArrayLike  # 0 arch, 1 ground skidding, 2 full suspension (LOG_MODELS)
+    skid_resistance: npt.ArrayLike
+    workpace: npt.ArrayLike  # %
+    distance: npt.ArrayLike  # ft
+    slope: npt.ArrayLike  # %
+    cone_index: npt.ArrayLike  # psi
+
+
 def require_us(sc: Scenario, what: str = "the analysis") -> Scenario:
     """``sc`` if it is in US units; TypeError otherwise (internals take US inputs only)."""
     if sc.units != "us":

@@ -20,7 +20,8 @@ from ..models.rut import wheel_pass_loads, wheel_rut_per_pass
 from ..results import Diagnostic, Measure, RunResult, WheeledDirection
 from ..scenario import Scenario
 from .diagnostics import Check
-from .values import ScenarioValues, require_us
+from .pipeline import ArrayModel
+from .values import LoadAndProfile, ScenarioValues, require_us
 
 FloatArray = npt.NDArray[np.float64]
 ArrayLike = npt.ArrayLike
@@ -101,7 +102,7 @@ CHECKS: tuple[Check, ...] = (
 
 
 @dataclass(frozen=True)
-class WheeledInputs:
+class WheeledInputs(LoadAndProfile):
     """Machine, load and segment inputs in US units; any field may be an array (broadcast)."""
 
     bogie: ArrayLike  # True: forwarder/clambunk rear bogie of 4 tires
@@ -122,15 +123,6 @@ class WheeledInputs:
     rear_inflation: ArrayLike  # psi
     min_speed: ArrayLike  # mph
     max_speed: ArrayLike  # mph
-    turn_weight: ArrayLike  # lb
-    log_length: ArrayLike  # ft
-    butt_first: ArrayLike
-    log_model: ArrayLike  # 0 arch, 1 ground skidding, 2 full suspension (LOG_MODELS)
-    skid_resistance: ArrayLike
-    workpace: ArrayLike  # %
-    distance: ArrayLike  # ft
-    slope: ArrayLike  # %
-    cone_index: ArrayLike  # psi
 
 
 @dataclass(frozen=True)
@@ -356,15 +348,11 @@ def wheeled_pass_ruts(sc: Scenario | ScenarioValues, r: WheeledSegments) -> Floa
     )
 
 
-class WheeledModel:
+class WheeledModel(ArrayModel):
     """Rubber-tired skidders, forwarders and clambunks (model-notes Part A), for the pipeline."""
 
-    checks = CHECKS
-    tracked = False
-
-    inputs = staticmethod(inputs_from_scenario)
-    segments = staticmethod(wheeled_segments)
-    pass_ruts = staticmethod(wheeled_pass_ruts)
+    def __init__(self) -> None:
+        super().__init__(CHECKS, False, inputs_from_scenario, wheeled_segments, wheeled_pass_ruts)
 
     def clearance(self, values: ScenarioValues) -> Any:
         """Half the tire diameter [in] (model-notes A-22)."""
