@@ -50,6 +50,7 @@ INPUT_UNITS: dict[str, tuple[str, str]] = {
     "power": ("hp", "kW"),
     "speed": ("mph", "km/h"),
     "slash": ("short_ton/international_acre", "metric_ton/hectare"),
+    "seconds": ("s", "s"),  # reaction time (Part C, C-2): seconds in both systems
 }
 
 #: Result quantities: unit in a US and in an SI result.
@@ -60,6 +61,7 @@ OUTPUT_UNITS: dict[str, tuple[str, str]] = {
     "trail_length": ("ft", "m"),
     "pressure": ("psi", "kPa"),
     "speed": ("mph", "km/h"),
+    "acceleration": ("ft/s**2", "m/s**2"),  # braking deceleration (C-2)
 }
 
 #: The unit symbol shown beside a value, per kind and system (tables, templates, page).
@@ -78,6 +80,8 @@ UNIT_LABELS: dict[str, tuple[str, str]] = {
     "time": ("min", "min"),
     "cost": ("$/hr", "$/hr"),
     "fraction": ("", ""),
+    "seconds": ("s", "s"),
+    "acceleration": ("ft/s²", "m/s²"),
 }
 
 
