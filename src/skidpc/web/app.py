@@ -1,15 +1,24 @@
 """FastAPI application of ``skidpc serve``.
 
+The app only parses input and renders output: every number and every JSON shape comes
+from the library (``skidpc.load``/``run``, :func:`skidpc.analysis.rut_curves`,
+:mod:`skidpc.compare`, :mod:`skidpc.report`, :mod:`skidpc.export`,
+:func:`skidpc.catalogue.catalogue_json`), and the page takes each field's unit from
+:data:`skidpc.scenario.FIELD_QUANTITIES` and :data:`skidpc.units.UNIT_LABELS`
+(``/api/fields``).
+
 Every endpoint validates its body with the same scenario schema as the CLI; invalid input
 gives 422 with the same field paths and messages, as RFC 9457 problem details. Request
 bodies are limited in size, no file-system path is ever taken from a request (catalogue
 machines are looked up by name), and unexpected errors never reach the client as a trace.
+Every response carries a ``Server-Timing`` header (``app;dur=`` milliseconds in the app).
 """
 
 from __future__ import annotations
 
 import json
 import tempfile
+import time
 import tomllib
 from importlib import resources
 from pathlib import Path
@@ -24,18 +33,23 @@ from starlette.exceptions import HTTPException as StarletteHTTPException
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
 from .. import __version__
-from ..analysis import run, rut_curves
-from ..catalogue import Machine, load_catalogue
+from ..analysis import rut_curves
+from ..api import load, run
+from ..catalogue import Machine, catalogue_json, load_catalogue
 from ..compare import compare, with_machine
-from ..export import Trail, write_workbook
+from ..export import Trail, rut_curve_data, write_workbook
+from ..report import grid_rows, summary_rows
+from ..results import RunResult
 from ..scenario import (
+    FIELD_QUANTITIES,
+    Scenario,
     ScenarioError,
-    apply_preset,
     scenario_in_units,
     scenario_json_schema,
-    validate_scenario,
     vehicle_from_us,
 )
+from ..trail import profile
+from ..units import UNIT_LABELS, label
 
 MAX_BODY_BYTES = 1_000_000
 PROBLEM = "application/problem+json"
@@ -105,6 +119,79 @@ class BodyLimit:
         await self.app(scope, replay, send)
 
 
+class ServerTiming:
+    """ASGI middleware adding ``Server-Timing: app;dur=<ms>`` to every HTTP response: the
+    time from the request reaching the app (body included) to the response's start."""
+
+    def __init__(self, app: ASGIApp) -> None:
+        self.app = app
+
+    async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
+        if scope["type"] != "http":
+            await self.app(scope, receive, send)
+            return
+        start = time.perf_counter()
+
+        async def timed(message: Message) -> None:
+            if message["type"] == "http.response.start":
+                ms = (time.perf_counter() - start) * 1000.0
+                headers = [*message.get("headers", []), (b"server-timing", b"app;dur=%.3f" % ms)]
+                message = {**message, "headers": headers}
+            await send(message)
+
+        await self.app(scope, receive, timed)
+
+
+def field_units() -> dict[str, Any]:
+    """Each scenario field's unit kind (``"vehicle.weight": "weight"``; sections
+    ``vehicle``, ``tires``, ``gears``, ``operation``, ``segment``) and each kind's label
+    in US and SI units: what the page shows beside a field, declared once in the schema."""
+    return {
+        "fields": {f"{section}.{name}": kind for (section, name), kind in FIELD_QUANTITIES.items()},
+        "labels": {kind: {"us": us, "si": si} for kind, (us, si) in UNIT_LABELS.items()},
+    }
+
+
+def rut_curve_json(
+    result: RunResult, curves: list[Any] | None, limits: list[float] | None
+) -> dict[str, Any]:
+    """The rut curves as ``skidpc rut --format json``; ``segments`` is null when the rut
+    analysis did not run (the run stopped before it: see the result's diagnostics)."""
+    if curves is None or limits is None or result.rut is None:
+        return {
+            "units": result.units,
+            "rut_unit": label("machine_length", result.units),
+            "segments": None,
+        }
+    return rut_curve_data(result, curves, limits)
+
+
+def report_json(sc: Scenario, units: Literal["us", "si"] | None) -> dict[str, Any]:
+    """What the page shows of a run, rendered by the library from one evaluation: the
+    result JSON, the results grid and the production summary as rows (the tables of
+    ``skidpc run``), the rut curves (when the scenario asks for rut depth), the trail
+    profile and the unit labels of the result's system."""
+    result, curves, limits = rut_curves(sc, units)
+    u = result.units
+
+    def rows(items: list[Any], values: str) -> list[dict[str, Any]]:
+        return [{"quantity": q, "unit": unit, values: v, "decimals": d} for q, unit, v, d in items]
+
+    segments = scenario_in_units(sc, u)["segment"]  # every segment, reached or not
+    trail = profile([s["distance"] for s in segments], [s["slope"] for s in segments])
+    return {
+        "result": result.to_dict(),
+        "grid": rows(grid_rows(result), "values"),
+        "summary": rows(summary_rows(result), "value"),
+        "rut": rut_curve_json(result, curves, limits) if sc.wants_rut else None,
+        "profile": {
+            "horizontal": trail.horizontal.tolist(),
+            "elevation": trail.elevation.tolist(),
+        },
+        "labels": {kind: label(kind, u) for kind in UNIT_LABELS},
+    }
+
+
 class CompareRequest(BaseModel):
     model_config = ConfigDict(extra="forbid")
     scenario: dict[str, Any]
@@ -133,15 +220,22 @@ def create_app(catalog: list[Path] | None = None) -> FastAPI:
         "Scenario and result JSON as in the scenario-format contract.",
     )
     app.add_middleware(BodyLimit)
+    app.add_middleware(ServerTiming)  # outermost: times the body limit too
+    # The catalogue and the page's unit table are read once, at start-up.
     machines: dict[str, Machine] = load_catalogue(catalog)
+    listing = catalogue_json(machines)
+    entries = {row["name"]: row for row in listing}
+    listing_json = JSONResponse(listing).body
+    fields_json = JSONResponse(field_units()).body
+    schema_json = JSONResponse(scenario_json_schema()).body
 
     def preset(name: str) -> dict[str, Any] | None:
         m = machines.get(name)
         return dict(m.vehicle) if m else None
 
-    def scenario_of(raw: Any, source: str = "scenario") -> Any:
+    def scenario_of(raw: Any) -> Scenario:
         try:
-            return validate_scenario(apply_preset(raw, preset, source), source)
+            return load(raw, preset)
         except ScenarioError as exc:
             raise ScenarioProblemError(exc.problems) from None
 
@@ -206,64 +300,46 @@ def create_app(catalog: list[Path] | None = None) -> FastAPI:
     async def api_rut_curve(
         scenario: dict[str, Any], units: Literal["us", "si"] | None = None
     ) -> dict[str, Any]:
+        """The JSON of ``skidpc rut --format json``, with the run's result JSON under
+        ``result`` (``segments`` null when the run stopped before the rut analysis)."""
         sc = scenario_of(scenario)
         if not sc.wants_rut:
             raise ScenarioProblemError(["segment: rut depth needs max_rut_depth on every segment"])
         result, curves, limits = rut_curves(sc, units)
-        return {
-            "units": result.units,
-            "ok": result.ok,
-            "diagnostics": [d.model_dump() for d in result.diagnostics],
-            "segments": None
-            if curves is None or limits is None or result.rut is None
-            else [
-                {
-                    "index": r.index,
-                    "max_rut_depth": limit,
-                    "passes": r.passes,
-                    "passes_exceed_limit": r.passes_exceed_limit,
-                    "rut_depth_after_round_trip": c.tolist(),
-                }
-                for r, c, limit in zip(result.rut, curves, limits, strict=True)
-            ],
-        }
+        return {**rut_curve_json(result, curves, limits), "result": result.to_dict()}
+
+    @app.post("/api/report", summary="A run as the page shows it (one evaluation)")
+    async def api_report(
+        scenario: dict[str, Any], units: Literal["us", "si"] | None = None
+    ) -> JSONResponse:
+        """The result JSON with the results grid, production summary, rut curves and
+        trail profile rendered by the library (``skidpc.report``, ``skidpc.export``)."""
+        return JSONResponse(report_json(scenario_of(scenario), units))
 
     @app.get("/api/vehicles", summary="The vehicle catalogue")
-    async def api_vehicles() -> list[dict[str, Any]]:
-        return [
-            {
-                "name": m.name,
-                "label": m.label,
-                "kind": m.kind,
-                "weight": m.vehicle.get("weight"),
-                "engine_power": m.vehicle.get("engine_power"),
-                "source": m.source,
-                "sources": m.sources,
-                "estimates": m.estimates,
-            }
-            for m in machines.values()
-        ]
+    async def api_vehicles() -> Response:
+        """The rows of ``skidpc vehicles --format json``."""
+        return Response(listing_json, media_type="application/json")
 
-    @app.get("/api/vehicles/{name}", summary="One catalogue machine ([vehicle] table, US units)")
+    @app.get("/api/vehicles/{name}", summary="One catalogue machine and its [vehicle] table")
     async def api_vehicle(name: str, units: Literal["us", "si"] = "us") -> dict[str, Any]:
+        """The machine's row of ``skidpc vehicles --format json`` with its ``[vehicle]``
+        table in ``units`` (the catalogue is in US units)."""
         m = machines.get(name)
         if m is None:
             raise StarletteHTTPException(404, f"no catalogue machine named {name!r}")
-        vehicle = vehicle_from_us(m.vehicle, units)
-        return {
-            "name": m.name,
-            "label": m.label,
-            "kind": m.kind,
-            "source": m.source,
-            "sources": m.sources,
-            "estimates": m.estimates,
-            "units": units,
-            "vehicle": vehicle,
-        }
+        return {**entries[name], "units": units, "vehicle": vehicle_from_us(m.vehicle, units)}
+
+    @app.get("/api/fields", summary="Each scenario field's unit kind and each kind's labels")
+    async def api_fields() -> Response:
+        """``{"fields": {"vehicle.weight": "weight", ...}, "labels": {"weight": {"us":
+        "lb", "si": "kg"}, ...}}``: what the page shows beside each field."""
+        return Response(fields_json, media_type="application/json")
 
     @app.get("/api/schema", summary="JSON Schema of the scenario")
-    async def api_schema() -> dict[str, Any]:
-        return scenario_json_schema()
+    async def api_schema() -> Response:
+        """As ``skidpc schema``; each numeric field's unit kind is its ``x-unit``."""
+        return Response(schema_json, media_type="application/json")
 
     @app.post("/api/convert", summary="The same scenario in other units")
     async def api_convert(body: ConvertRequest) -> dict[str, Any]:

@@ -7,104 +7,102 @@
   const STORE_KEY = "skidpc.page.v1";
   const VALIDATE_DELAY = 300;
 
-  // ------------------------------------------------------------------ units (units.py)
-  const UNIT_LABELS = {
-    weight: ["lb", "kg"],
-    machine_length: ["in", "cm"],
-    area: ["in²", "cm²"],
-    trail_length: ["ft", "m"],
-    pressure: ["psi", "kPa"],
-    power: ["hp", "kW"],
-    speed: ["mph", "km/h"],
-    slash: ["tons/acre", "t/ha"],
-    force: ["lb", "kN"],
-    mass: ["lb", "kg"],
-    percent: ["%", "%"],
-    time: ["min", "min"],
-    cost: ["$/hr", "$/hr"],
-    fraction: ["", ""],
-    none: ["", ""],
+  // ------------------------------------------------------------------ units (from the server)
+  // Each field's unit kind and each kind's label come from GET /api/fields (the schema's
+  // one declaration per field, skidpc.scenario.FIELD_QUANTITIES, and skidpc.units.UNIT_LABELS);
+  // the page declares no unit of its own.
+  let UNITS = { fields: {}, labels: {} };
+  const kindLabel = (kind, units) => {
+    const l = kind && UNITS.labels[kind];
+    return l ? l[units === "si" ? "si" : "us"] : "";
   };
-  const unitLabel = (kind, units) => (UNIT_LABELS[kind] || ["", ""])[units === "si" ? 1 : 0];
+  const fieldUnit = (section, key, units) => kindLabel(UNITS.fields[`${section}.${key}`], units);
+  const unitOf = (spec, units) => fieldUnit(spec.section, spec.key, units);
 
   // ------------------------------------------------------------------ field specs (scenario.py)
-  // type: num (default) | int | bool | select | text ; opt: may be left empty (default used)
-  const F = (key, label, unit, extra = {}) => ({ key, label, unit, ...extra });
+  // type: num (default) | int | bool | select | text ; opt: may be left empty (default used).
+  // section: the scenario table the field belongs to (its unit is looked up by section.key).
+  const fieldsOf = (section) => (key, label, extra = {}) => ({ section, key, label, ...extra });
+  const F = fieldsOf("vehicle");
+  const FT = fieldsOf("tires");
+  const FG = fieldsOf("gears");
+  const FO = fieldsOf("operation");
+  const FS = fieldsOf("segment");
   const VEHICLE_COMMON = [
-    F("weight", "Empty machine weight", "weight"),
-    F("engine_power", "Engine (flywheel) power", "power"),
-    F("driveline_efficiency", "Driveline efficiency", "percent"),
-    F("cg_x", "Centre of gravity, x", "machine_length", {
+    F("weight", "Empty machine weight"),
+    F("engine_power", "Engine (flywheel) power"),
+    F("driveline_efficiency", "Driveline efficiency"),
+    F("cg_x", "Centre of gravity, x", {
       hint: "behind the front axle (tracked: the front of the track)",
     }),
-    F("cg_height", "Centre of gravity height", "machine_length"),
-    F("hitch_x", "Lead point / load centre, x", "machine_length", {
+    F("cg_height", "Centre of gravity height"),
+    F("hitch_x", "Lead point / load centre, x", {
       hint: "skidder: lead point behind the rear axle; forwarder/clambunk: load centre ahead of the bogie; tracked: from the front of the track",
     }),
-    F("hitch_height", "Lead point height", "machine_length"),
-    F("min_speed", "Lowest usable speed", "speed", { opt: true, hint: "empty or 0: 1.5 mph" }),
-    F("max_speed", "Speed cap", "speed", { opt: true, hint: "empty or 0: 18 mph" }),
+    F("hitch_height", "Lead point height"),
+    F("min_speed", "Lowest usable speed", { opt: true, hint: "empty or 0: 1.5 mph" }),
+    F("max_speed", "Speed cap", { opt: true, hint: "empty or 0: 18 mph" }),
   ];
   const WHEELED = [
-    F("wheelbase", "Wheelbase", "machine_length", { hint: "front axle to rear axle or bogie centre" }),
-    F("ballast_per_front_wheel", "Ballast per front wheel", "weight", { opt: true }),
+    F("wheelbase", "Wheelbase", { hint: "front axle to rear axle or bogie centre" }),
+    F("ballast_per_front_wheel", "Ballast per front wheel", { opt: true }),
   ];
   const TIRES = [
-    F("diameter", "Tire diameter", "machine_length"),
-    F("width", "Section width", "machine_length"),
-    F("rim_diameter", "Rim diameter", "machine_length"),
-    F("ply_rating", "Ply rating", "none"),
-    F("front_inflation", "Front inflation pressure", "pressure"),
-    F("rear_inflation", "Rear inflation pressure", "pressure"),
+    FT("diameter", "Tire diameter"),
+    FT("width", "Section width"),
+    FT("rim_diameter", "Rim diameter"),
+    FT("ply_rating", "Ply rating"),
+    FT("front_inflation", "Front inflation pressure"),
+    FT("rear_inflation", "Rear inflation pressure"),
   ];
   const TRACKED = [
-    F("track_length", "Track length on the ground", "machine_length"),
-    F("track_width", "Track (shoe) width", "machine_length"),
-    F("grouser_height", "Grouser height", "machine_length"),
-    F("shoe_area", "Ground area of one shoe", "area"),
-    F("track_type", "Track type", "none", {
+    F("track_length", "Track length on the ground"),
+    F("track_width", "Track (shoe) width"),
+    F("grouser_height", "Grouser height"),
+    F("shoe_area", "Ground area of one shoe"),
+    F("track_type", "Track type", {
       type: "select",
       options: [["rigid", "rigid"], ["flexible", "flexible"]],
     }),
-    F("track_rollers", "Track rollers per side", "none", { type: "int", opt: true, hint: "rigid track" }),
-    F("road_wheels", "Road wheels per side", "none", { type: "int", opt: true, hint: "flexible track" }),
-    F("road_wheel_diameter", "Roller / road wheel diameter", "machine_length", {
+    F("track_rollers", "Track rollers per side", { type: "int", opt: true, hint: "rigid track" }),
+    F("road_wheels", "Road wheels per side", { type: "int", opt: true, hint: "flexible track" }),
+    F("road_wheel_diameter", "Roller / road wheel diameter", {
       opt: true,
       hint: "needed for the rut depth",
     }),
-    F("min_clearance", "Minimum ground clearance", "machine_length"),
-    F("powershift", "Powershift transmission", "none", { type: "bool" }),
-    F("compaction_resistance_factor", "Compaction resistance factor", "none", { opt: true }),
+    F("min_clearance", "Minimum ground clearance"),
+    F("powershift", "Powershift transmission", { type: "bool" }),
+    F("compaction_resistance_factor", "Compaction resistance factor", { opt: true }),
   ];
   const GEAR_COLS = [
-    F("speed", "Speed", "speed"),
-    F("drawbar_pull", "Drawbar pull", "weight"),
+    FG("speed", "Speed"),
+    FG("drawbar_pull", "Drawbar pull"),
   ];
   const OPERATION = [
-    F("turn_weight", "Turn weight (logs of one turn)", "weight"),
-    F("log_length", "Tree / log length", "trail_length", { opt: true, hint: "required when the logs are dragged" }),
-    F("suspension", "Log suspension", "none", {
+    FO("turn_weight", "Turn weight (logs of one turn)"),
+    FO("log_length", "Tree / log length", { opt: true, hint: "required when the logs are dragged" }),
+    FO("suspension", "Log suspension", {
       type: "select",
       options: [["", "default (forwarder: full, else dragged)"], ["dragged", "dragged"], ["full", "full (carried clear)"]],
     }),
-    F("butt_first", "Butt first", "none", { type: "bool" }),
-    F("arch", "Arch or fairlead", "none", { type: "bool" }),
-    F("skid_resistance", "Skidding resistance coefficient", "none", { opt: true, hint: "empty or 0: 0.6" }),
-    F("workpace", "Workpace", "percent", { opt: true, hint: "of the modelled optimum; empty or 0: 100" }),
-    F("terminal_time", "Terminal time per turn", "time", { hint: "hook, unhook, deck (forwarder: load + unload)" }),
-    F("delay", "Delays", "percent", { opt: true }),
-    F("operating_cost", "Operating cost", "cost"),
-    F("weight_per_mbf", "Log weight per MBF", "weight"),
-    F("weight_per_ccf", "Log weight per CCF", "weight"),
+    FO("butt_first", "Butt first", { type: "bool" }),
+    FO("arch", "Arch or fairlead", { type: "bool" }),
+    FO("skid_resistance", "Skidding resistance coefficient", { opt: true, hint: "empty or 0: 0.6" }),
+    FO("workpace", "Workpace", { opt: true, hint: "of the modelled optimum; empty or 0: 100" }),
+    FO("terminal_time", "Terminal time per turn", { hint: "hook, unhook, deck (forwarder: load + unload)" }),
+    FO("delay", "Delays", { opt: true }),
+    FO("operating_cost", "Operating cost"),
+    FO("weight_per_mbf", "Log weight per MBF"),
+    FO("weight_per_ccf", "Log weight per CCF"),
   ];
   const SEG_COLS = [
-    F("distance", "Distance", "trail_length"),
-    F("slope", "Slope", "percent"),
-    F("cone_index", "Cone index", "pressure"),
-    F("soil", "Soil", "none", { type: "select", options: [["fine", "fine"], ["coarse", "coarse"]] }),
-    F("traffic", "Traffic", "none", { type: "select", options: [["single", "single"], ["multiple", "multiple"]] }),
-    F("slash", "Slash", "slash", { opt: true }),
-    F("max_rut_depth", "Max rut depth", "machine_length", { opt: true }),
+    FS("distance", "Distance"),
+    FS("slope", "Slope"),
+    FS("cone_index", "Cone index"),
+    FS("soil", "Soil", { type: "select", options: [["fine", "fine"], ["coarse", "coarse"]] }),
+    FS("traffic", "Traffic", { type: "select", options: [["single", "single"], ["multiple", "multiple"]] }),
+    FS("slash", "Slash", { opt: true }),
+    FS("max_rut_depth", "Max rut depth", { opt: true }),
   ];
   const KIND_NAMES = {
     rubber_tired_skidder: "Rubber-tired skidder",
@@ -113,23 +111,6 @@
     tracked_skidder: "Tracked skidder",
   };
   const family = (kind) => (kind === "tracked_skidder" ? "tracked" : "wheeled");
-
-  // ------------------------------------------------------------------ result grid (report.py)
-  const WHEELED_ROWS = [
-    ["speed", "Speed", "speed", 4],
-    ["slip", "Slip", "fraction", 6],
-    ["front_load", "Front axle load", "force", 4],
-    ["rear_load", "Rear axle load", "force", 4],
-    ["contact_stress_front", "Mean contact stress, front", "pressure", 4],
-    ["contact_stress_rear", "Mean contact stress, rear", "pressure", 4],
-  ];
-  const TRACKED_ROWS = [
-    ["speed", "Speed", "speed", 4],
-    ["slip", "Slip", "fraction", 6],
-    ["resultant_location", "Resultant location", "machine_length", 4],
-    ["contact_length", "Track contact length", "machine_length", 4],
-    ["max_pressure", "Maximum track pressure", "pressure", 4],
-  ];
 
   // ------------------------------------------------------------------ state
   let state = {
@@ -170,6 +151,11 @@
       const s = JSON.parse(raw);
       const sc = s && s.scenario;
       if (!sc || typeof sc !== "object" || !sc.vehicle || !sc.operation || !Array.isArray(sc.segment)) return null;
+      // a run saved by an older page (no server-rendered report) is dropped, not shown
+      if (s.lastRun && !(s.lastRun.report && s.lastRun.report.result)) {
+        s.lastRun = null;
+        s.stale = false;
+      }
       return s;
     } catch (e) {
       return null;
@@ -300,7 +286,7 @@
   // ------------------------------------------------------------------ building the form
   function fieldHtml(spec, path, value, u) {
     const id = "f-" + path;
-    const unit = unitLabel(spec.unit, u);
+    const unit = unitOf(spec, u);
     const hint = spec.hint ? `<p class="hint" id="h-${esc(path)}">${esc(spec.hint)}</p>` : "";
     const described = `m-${esc(path)}${spec.hint ? " h-" + esc(path) : ""}`;
     let control;
@@ -354,7 +340,7 @@
         const n = i + 1;
         const cells = GEAR_COLS.map((c) => {
           const path = `vehicle.gears[${n}].${c.key}`;
-          return `<td><label class="vh" for="f-${esc(path)}">Gear ${n} ${esc(c.label.toLowerCase())} (${esc(unitLabel(c.unit, u))})</label>
+          return `<td><label class="vh" for="f-${esc(path)}">Gear ${n} ${esc(c.label.toLowerCase())} (${esc(unitOf(c, u))})</label>
             <input type="number" inputmode="decimal" step="any" id="f-${esc(path)}" data-path="${esc(path)}" data-type="num" value="${esc(fmtInput(g[c.key]))}" aria-describedby="m-${esc(path)}">
             <span class="msg" id="m-${esc(path)}"></span></td>`;
         }).join("");
@@ -366,8 +352,7 @@
     return `<fieldset class="group"><legend>Gears (lowest first, 1 to 6)</legend>
       <p class="msg group-msg" id="m-vehicle.gears"></p>
       <div class="scroll"><table class="edit-table" id="gears"><thead><tr><th scope="col">Gear</th>
-      <th scope="col">Speed <span class="u">${esc(unitLabel("speed", u))}</span></th>
-      <th scope="col">Drawbar pull <span class="u">${esc(unitLabel("weight", u))}</span></th>
+${GEAR_COLS.map((c) => `<th scope="col">${esc(c.label)} <span class="u">${esc(unitOf(c, u))}</span></th>`).join("")}
       <th scope="col"><span class="vh">Actions</span></th></tr></thead><tbody>${rows}</tbody></table></div>
       <div class="row-actions"><button type="button" id="add-gear"${gears.length >= 6 ? " disabled" : ""}>Add gear</button></div></fieldset>`;
   }
@@ -385,7 +370,7 @@
         const n = i + 1;
         const cells = SEG_COLS.map((c, ci) => {
           const path = `segment[${n}].${c.key}`;
-          const unit = unitLabel(c.unit, u);
+          const unit = unitOf(c, u);
           const lab = `<label class="vh" for="f-${esc(path)}">Segment ${n} ${esc(c.label.toLowerCase())}${unit ? ` (${esc(unit)})` : ""}</label>`;
           let control;
           if (c.type === "select") {
@@ -408,7 +393,11 @@
             <p class="msg" id="m-segment[${n}]"></p><div class="diag-note" id="d-segment[${n}]"></div></td></tr>`;
       })
       .join("");
-    for (const el of document.querySelectorAll("[data-unit]")) el.textContent = `(${unitLabel(el.dataset.unit, u)})`;
+    for (const el of document.querySelectorAll("[data-field]")) {
+      const [section, key] = el.dataset.field.split(".");
+      const unit = fieldUnit(section, key, u);
+      el.textContent = unit ? `(${unit})` : "";
+    }
   }
   function renderMachineSelect() {
     const kind = state.scenario.vehicle.kind;
@@ -847,24 +836,22 @@
     showProblem(null);
     try {
       const sc = clone(state.scenario);
-      const r = await api("/api/run", sc);
+      // One call: the result JSON with its tables, rut curves and profile, all rendered
+      // by the server (skidpc.report, skidpc.export, skidpc.trail); the page only shows them.
+      const r = await api("/api/report", sc);
       if (!r.ok) {
         showProblem(r.data, "Run");
         if (r.status === 422) setServerErrors(problemText(r.data).errors);
         status("The run failed.");
         return;
       }
-      let curves = null;
-      if (wantsRut(sc) && r.data.rut) {
-        const c = await api("/api/rut-curve", sc);
-        if (c.ok) curves = c.data.segments;
-      }
-      state.lastRun = { scenario: sc, result: r.data, curves };
+      state.lastRun = { scenario: sc, report: r.data };
       state.stale = false;
       saveState();
       renderResults();
-      const err = r.data.diagnostics.find((d) => d.severity === "error");
-      status(r.data.ok ? "Run complete." : `Run complete with an error${err && err.segment ? ` at segment ${err.segment}` : ""}: ${err ? err.message : "see the diagnostics"}.`);
+      const result = r.data.result;
+      const err = result.diagnostics.find((d) => d.severity === "error");
+      status(result.ok ? "Run complete." : `Run complete with an error${err && err.segment ? ` at segment ${err.segment}` : ""}: ${err ? err.message : "see the diagnostics"}.`);
     } finally {
       busy = false;
       updateButtons();
@@ -873,40 +860,6 @@
   function hideResults() {
     $("results").hidden = true;
     renderDiagnosticsInForm();
-  }
-  function gridRows(result) {
-    const u = result.units;
-    const segs = result.segments;
-    const col = (f) => segs.map(f);
-    const rows = [
-      ["Distance", unitLabel("trail_length", u), col((s) => s.distance), 1],
-      ["Slope", "%", col((s) => s.slope), 1],
-      ["Cone index", unitLabel("pressure", u), col((s) => s.cone_index), 1],
-    ];
-    const tracked = segs.length ? "resultant_location" in segs[0].loaded : result.vehicle_kind === "tracked_skidder";
-    for (const dir of ["loaded", "unloaded"]) {
-      for (const [attr, name, kind, dec] of tracked ? TRACKED_ROWS : WHEELED_ROWS) {
-        rows.push([`${name} (${dir})`, unitLabel(kind, u), col((s) => s[dir][attr]), dec]);
-      }
-    }
-    rows.push(
-      ["Log normal force", unitLabel("force", u), col((s) => s.log_normal_force), 4],
-      ["Log tangential force", unitLabel("force", u), col((s) => s.log_tangential_force), 4],
-      ["Winch tension", unitLabel("force", u), col((s) => s.winch_tension), 4],
-    );
-    return rows;
-  }
-  function summaryRows(result) {
-    const s = result.summary;
-    if (!s) return [];
-    return [
-      ["Turn weight", unitLabel("mass", result.units), s.turn_weight, 1],
-      ["Turn time", "min", s.turn_time, 4],
-      ["Production", "MBF/hr", s.production_mbf_per_hour, 4],
-      ["Production", "CCF/hr", s.production_ccf_per_hour, 4],
-      ["Cost", "$/MBF", s.cost_per_mbf, 2],
-      ["Cost", "$/CCF", s.cost_per_ccf, 2],
-    ];
   }
   function diagBySegment(result) {
     const m = new Map();
@@ -923,7 +876,8 @@
       hideResults();
       return;
     }
-    const { result, scenario } = run;
+    const { report, scenario } = run;
+    const result = report.result;
     $("results").hidden = false;
     $("stale").hidden = !state.stale;
     $("result-caption").textContent = `${scenario.title || "Scenario"} — ${KIND_NAMES[result.vehicle_kind] || result.vehicle_kind}, ${result.units.toUpperCase()} units${result.ok ? "" : " — the run stopped with an error"}`;
@@ -982,25 +936,25 @@
       }
       html += "</tr>";
     }
-    for (const [name, unit, values, dec] of gridRows(result)) {
-      html += `<tr><th scope="row">${esc(name)}</th><td class="unit">${esc(unit)}</td>`;
-      resultCol(values).forEach((v, j) => (html += `<td class="num ${colClass(j)}" data-col="${j + 1}">${esc(fmt(v, dec))}</td>`));
+    for (const row of report.grid) {
+      html += `<tr><th scope="row">${esc(row.quantity)}</th><td class="unit">${esc(row.unit)}</td>`;
+      resultCol(row.values).forEach((v, j) => (html += `<td class="num ${colClass(j)}" data-col="${j + 1}">${esc(fmt(v, row.decimals))}</td>`));
       html += "</tr>";
     }
     $("grid").innerHTML = html + "</tbody>";
 
     // summary
-    const srows = summaryRows(result);
+    const srows = report.summary;
     $("summary").innerHTML = srows.length
       ? `<thead><tr><th scope="col">Quantity</th><th scope="col">Unit</th><th scope="col">Value</th></tr></thead><tbody>${srows
-          .map(([q, u, v, dec]) => `<tr><th scope="row">${esc(q)}</th><td class="unit">${esc(u)}</td><td class="num">${esc(fmt(v, dec))}</td></tr>`)
+          .map((row) => `<tr><th scope="row">${esc(row.quantity)}</th><td class="unit">${esc(row.unit)}</td><td class="num">${esc(fmt(row.value, row.decimals))}</td></tr>`)
           .join("")}</tbody>`
       : `<tbody><tr><td>No production summary: the run stopped with an error.</td></tr></tbody>`;
 
     // rut
-    const ml = unitLabel("machine_length", result.units);
+    const ml = report.labels.machine_length;
     if (result.rut) {
-      $("rut").innerHTML = `<thead><tr><th scope="col">Segment</th><th scope="col">Slash (${esc(unitLabel("slash", result.units))})</th><th scope="col">Rut limit (${esc(ml)})</th><th scope="col">Round trips to limit</th><th scope="col">End rut depth (${esc(ml)})</th></tr></thead><tbody>${result.rut
+      $("rut").innerHTML = `<thead><tr><th scope="col">Segment</th><th scope="col">Slash (${esc(fieldUnit("segment", "slash", scenario.units))})</th><th scope="col">Rut limit (${esc(ml)})</th><th scope="col">Round trips to limit</th><th scope="col">End rut depth (${esc(ml)})</th></tr></thead><tbody>${result.rut
         .map((r) => {
           const s = scenario.segment[r.index - 1] || {};
           return `<tr><th scope="row">${r.index}</th><td class="num">${esc(fmt(s.slash ?? 0, 1))}</td><td class="num">${esc(fmt(s.max_rut_depth, 2))}</td><td class="num">${r.passes_exceed_limit ? "&gt; " : ""}${r.passes}</td><td class="num">${esc(fmt(r.end_rut_depth, 4))}</td></tr>`;
@@ -1018,7 +972,7 @@
     for (const el of document.querySelectorAll(".diag-note")) el.textContent = "";
     const run = state.lastRun;
     if (run && !$("results").hidden) {
-      for (const [seg, ds] of diagBySegment(run.result)) {
+      for (const [seg, ds] of diagBySegment(run.report.result)) {
         const row = $(`row-segment[${seg}]`);
         const note = $(`d-segment[${seg}]`);
         if (!row || !note) continue;
@@ -1048,18 +1002,14 @@
       for (const id of ids) $(id).textContent = "Charts need /static/plotly.min.js, which did not load.";
       return;
     }
-    const { result, scenario, curves } = state.lastRun;
-    const u = result.units;
-    const tl = unitLabel("trail_length", u);
-    const sp = unitLabel("speed", u);
-    // elevation from slopes and distances: rise = d·sin(atan(slope/100)), run = d·cos(...)
-    const xs = [0];
-    const ys = [0];
-    for (const s of scenario.segment) {
-      const t = Math.atan(s.slope / 100);
-      xs.push(xs[xs.length - 1] + s.distance * Math.cos(t));
-      ys.push(ys[ys.length - 1] + s.distance * Math.sin(t));
-    }
+    const { report, scenario } = state.lastRun;
+    const result = report.result;
+    const curves = report.rut && report.rut.segments;
+    const tl = report.labels.trail_length;
+    const sp = report.labels.speed;
+    // the trail's horizontal distance and elevation at each segment end (skidpc.trail.profile)
+    const xs = report.profile.horizontal;
+    const ys = report.profile.elevation;
     const step = (dir) => {
       const x = [];
       const y = [];
@@ -1099,7 +1049,7 @@
     const rutEl = $("chart-rut");
     if (curves && curves.length) {
       if (!rutEl.data) rutEl.innerHTML = "";
-      const ml = unitLabel("machine_length", u);
+      const ml = report.rut.rut_unit;
       const traces = curves.map((c) => ({
         x: c.rut_depth_after_round_trip.map((_, i) => i + 1),
         y: c.rut_depth_after_round_trip,
@@ -1150,7 +1100,7 @@
       let text;
       if (value === undefined || value === null || value === "") text = "default";
       else if (typeof value === "boolean") text = value ? "yes" : "no";
-      else if (typeof value === "number") text = `${fmtInput(value)} ${unitLabel(spec.unit, u)}`.trim();
+      else if (typeof value === "number") text = `${fmtInput(value)} ${unitOf(spec, u)}`.trim();
       else text = String(value);
       return `<div><dt>${esc(spec.label)}</dt><dd>${esc(text)}</dd></div>`;
     };
@@ -1159,7 +1109,7 @@
       specs = specs.concat(WHEELED.map((s) => item(s, v[s.key])), TIRES.map((s) => item(s, (v.tires || {})[s.key])));
     } else {
       specs = specs.concat(TRACKED.map((s) => item(s, v[s.key])));
-      specs.push(`<div><dt>Gears (speed / pull)</dt><dd>${esc((v.gears || []).map((g) => `${fmtInput(g.speed)} ${unitLabel("speed", u)} / ${fmtInput(g.drawbar_pull)} ${unitLabel("weight", u)}`).join("; "))}</dd></div>`);
+      specs.push(`<div><dt>Gears (speed / pull)</dt><dd>${esc((v.gears || []).map((g) => `${GEAR_COLS.map((c) => `${fmtInput(g[c.key])} ${unitOf(c, u)}`.trim()).join(" / ")}`).join("; "))}</dd></div>`);
     }
     const ops = OPERATION.map((s) => item(s, sc.operation[s.key]));
     const machine = catalogue.find((m) => m.name === state.machine);
@@ -1167,7 +1117,7 @@
       <p class="caption">${esc(KIND_NAMES[v.kind] || v.kind)}${machine ? " — " + esc(machine.label) : ""}, ${u.toUpperCase()} units</p>
       <div class="print-cols"><section class="print-vehicle"><h3>Vehicle</h3><dl>${specs.join("")}</dl></section>
       <section><h3>Operation</h3><dl>${ops.join("")}</dl></section>
-      <section><h3>Profile</h3><table class="grid"><thead><tr><th>#</th>${SEG_COLS.map((c) => `<th>${esc(c.label)}${unitLabel(c.unit, u) ? ` (${esc(unitLabel(c.unit, u))})` : ""}</th>`).join("")}</tr></thead><tbody>${sc.segment
+      <section><h3>Profile</h3><table class="grid"><thead><tr><th>#</th>${SEG_COLS.map((c) => `<th>${esc(c.label)}${unitOf(c, u) ? ` (${esc(unitOf(c, u))})` : ""}</th>`).join("")}</tr></thead><tbody>${sc.segment
         .map((s, i) => `<tr><th>${i + 1}</th>${SEG_COLS.map((c) => {
           const v = s[c.key] ?? (c.type === "select" ? c.options[0][0] : c.key === "slash" ? 0 : undefined);
           return `<td>${esc(v === undefined ? "—" : typeof v === "number" ? fmtInput(v) : v)}</td>`;
@@ -1347,7 +1297,9 @@
     });
     window.addEventListener("afterprint", () => resizeCharts(false));
 
-    const v = await api("/api/vehicles");
+    const [f, v] = await Promise.all([api("/api/fields"), api("/api/vehicles")]);
+    if (f.ok && f.data && f.data.fields && f.data.labels) UNITS = f.data;
+    else showProblem(f.data, "Units");
     catalogue = v.ok && Array.isArray(v.data) ? v.data : [];
     if (!v.ok) showProblem(v.data, "Catalogue");
     const saved = loadState();
