@@ -127,6 +127,24 @@ class WheeledDirection(Quantities):
     contact_stress_rear: float
 
 
+class BrakedWheeledDirection(WheeledDirection):
+    """A wheeled direction with the braking analysis of extensions.md C-2 (present only
+    when the scenario gives ``operation.stopping_distance``)."""
+
+    UNITS: ClassVar[dict[str, str]] = {
+        **WheeledDirection.UNITS,
+        "braking_deceleration": "acceleration",
+        "stopping_speed": "speed",
+        "brake_capacity_speed": "speed",
+        "free_rolling_force": "force",
+    }
+    speed_limit: Literal["power", "max_speed", "stopping_distance", "brake_capacity"]
+    braking_deceleration: float
+    stopping_speed: float
+    brake_capacity_speed: float | None
+    free_rolling_force: float
+
+
 class TrackedDirection(Quantities):
     UNITS: ClassVar[dict[str, str]] = {
         "speed": "speed",
@@ -156,8 +174,8 @@ class SegmentResult(Quantities):
     log_normal_force: float | None
     log_tangential_force: float
     winch_tension: float | None
-    loaded: WheeledDirection | TrackedDirection
-    unloaded: WheeledDirection | TrackedDirection
+    loaded: BrakedWheeledDirection | WheeledDirection | TrackedDirection
+    unloaded: BrakedWheeledDirection | WheeledDirection | TrackedDirection
 
     def converted(self, system: UnitSystem) -> Self:
         out = super().converted(system)
@@ -188,6 +206,40 @@ class RutResult(Quantities):
     end_rut_depth: float
 
 
+class SegmentMaxLoad(Quantities):
+    """The largest (and smallest) turn weight one segment alone lets through (C-3)."""
+
+    UNITS: ClassVar[dict[str, str]] = {"turn_weight": "mass", "min_turn_weight": "mass"}
+    index: int
+    turn_weight: float | None
+    binding: str | None
+    min_turn_weight: float | None
+    contiguous: bool
+
+
+class MaxLoad(Quantities):
+    """The maximum load for the conditions, extensions.md C-3: the trail's largest feasible
+    turn weight, the constraint and segment that bind it, and each segment's own."""
+
+    UNITS: ClassVar[dict[str, str]] = {"turn_weight": "mass", "min_turn_weight": "mass"}
+    turn_weight: float | None
+    segment: int | None
+    binding: str | None
+    min_turn_weight: float | None
+    contiguous: bool
+    segments: list[SegmentMaxLoad]
+    summary: Summary | None
+
+    def converted(self, system: UnitSystem) -> Self:
+        out = super().converted(system)
+        return out.model_copy(
+            update={
+                "segments": [s.converted(system) for s in self.segments],
+                "summary": None if self.summary is None else self.summary.converted(system),
+            }
+        )
+
+
 class RunResult(BaseModel):
     units: UnitSystem
     vehicle_kind: str
@@ -197,6 +249,7 @@ class RunResult(BaseModel):
     rut: list[RutResult] | None
     diagnostics: list[Diagnostic]
     title: str = ""
+    max_load: MaxLoad | None = None  # extensions.md C-3, only with a [max_load] table
 
     @property
     def error(self) -> Diagnostic | None:
@@ -216,12 +269,15 @@ class RunResult(BaseModel):
                 "summary": None if self.summary is None else self.summary.converted(system),
                 "rut": None if self.rut is None else [r.converted(system) for r in self.rut],
                 "diagnostics": [d.in_units(system) for d in self.diagnostics],
+                "max_load": None if self.max_load is None else self.max_load.converted(system),
             }
         )
 
     def to_dict(self) -> dict[str, Any]:
         """The contract's result object (JSON-ready, non-finite numbers as null)."""
         data = self.model_dump(mode="python")
+        if data["max_load"] is None:  # the key exists only when the search was asked for
+            del data["max_load"]
         return _finite(data)
 
     def to_json(self, indent: int | None = 2) -> str:

@@ -107,15 +107,19 @@ def unloaded_axle_loads(
 
 
 @cache
-def slip_grid() -> tuple[FloatArray, FloatArray]:
+def slip_grid(start: float = SLIP_SEARCH["start"]) -> tuple[FloatArray, FloatArray]:
     """The slip values SkidPC 2000's search visits, built by its repeated additions.
+
+    start : the slip the search starts from, 0.09000001 in SkidPC 2000; the Brixius and
+    Wismer–Luth models start at 0.00000001 (extensions.md C-1), so that their lowest slip
+    is 0.00100001 instead of 0.09100001.
 
     Returns ``(coarse, fine)``: ``coarse[k]`` is the k-th coarse trial
     (0.10000001, 0.11000001, … the last one ≤ 0.55) and ``fine[k, m]`` the m-th fine trial
     after stepping back from ``coarse[k]``: ``coarse[k] − 0.01 + 0.001·(m+1)``, each by
     floating-point addition as the VB loop does (model-notes §3.3).
     """
-    s = SLIP_SEARCH["start"]
+    s = start
     coarse: list[float] = []
     while True:
         s = s + SLIP_SEARCH["coarse_step"]
@@ -157,7 +161,9 @@ class SlipSearch(NamedTuple):
     failed: BoolArray
 
 
-def slip_search(net_force: NetForce, n: int) -> SlipSearch:
+def slip_search(
+    net_force: NetForce, n: int, start: float = SLIP_SEARCH["start"]
+) -> SlipSearch:
     """SkidPC 2000's slip search, bounded and vectorised (model-notes §3.3, A-5, A-6).
 
     SkidPC steps the slip from 0.09000001 by 0.01 until the net force F(S) turns
@@ -168,12 +174,15 @@ def slip_search(net_force: NetForce, n: int) -> SlipSearch:
     net_force : ``F(S)``, net force [lb] of the n problems at slips S (shape (n,)); must
         increase with S.
     n : number of problems.
+    start : first slip of the search (:func:`slip_grid`).
 
     >>> r = slip_search(lambda s: s - 0.1234, 1)
     >>> print(f"{r.slip[0]:.8f}", bool(r.failed[0]))
     0.12400001 False
+    >>> print(f"{slip_search(lambda s: s, 1, start=0.00000001).slip[0]:.8f}")
+    0.00100001
     """
-    coarse, fine = slip_grid()
+    coarse, fine = slip_grid(start)
     k = _first_positive(np.broadcast_to(coarse, (n, coarse.size)), net_force)
     failed = k >= coarse.size
     fine_rows = fine[np.minimum(k, coarse.size - 1)]
@@ -182,9 +191,9 @@ def slip_search(net_force: NetForce, n: int) -> SlipSearch:
     return SlipSearch(slip, failed)
 
 
-def last_coarse_slip() -> float:
+def last_coarse_slip(start: float = SLIP_SEARCH["start"]) -> float:
     """The last slip the search evaluates before failing (0.54000001), for the C4 message."""
-    coarse, _ = slip_grid()
+    coarse, _ = slip_grid(start)
     return float(coarse[-1])
 
 
