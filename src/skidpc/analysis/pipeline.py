@@ -63,6 +63,10 @@ class MachineModel(Protocol):
     def error(self, segments: Any, values: ScenarioValues, v: int, j: int) -> Diagnostic:
         """The diagnostic of the first failing check of segment ``j`` of variant ``v``."""
 
+    def limits(self, segments: Any) -> dict[str, FloatArray]:
+        """Per (variant, segment): ``slip``, ``unloaded_slip`` and, for wheeled machines,
+        the axle loads of both directions and ``stopping_short`` (C-3 limits)."""
+
 
 class ArrayModel:
     """Base of the machine models: the family's checks and its array core's functions."""

@@ -451,6 +451,10 @@ class TrackedModel(ArrayModel):
 
         return direction(r.loaded), direction(r.unloaded)
 
+    def limits(self, r: TrackedSegments) -> dict[str, FloatArray]:
+        """Slips of both directions, for the maximum-load search (C-3)."""
+        return {"slip": r.loaded.slip, "unloaded_slip": r.unloaded.slip}
+
     def error(self, r: TrackedSegments, values: ScenarioValues, v: int, j: int) -> Diagnostic:
         """The diagnostic of the first failing check of segment ``j`` (0-based), §7."""
         check = CHECKS[int(r.failure[v, j]) - 1]

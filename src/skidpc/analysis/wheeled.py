@@ -379,6 +379,17 @@ class WheeledModel(ArrayModel):
         )
         return loaded, unloaded
 
+    def limits(self, r: WheeledSegments) -> dict[str, FloatArray]:
+        """Slips and axle loads of both directions, for the maximum-load search (C-3)."""
+        return {
+            "slip": r.slip,
+            "unloaded_slip": r.unloaded_slip,
+            "front_load": r.front_load,
+            "rear_load": r.rear_load,
+            "unloaded_front_load": r.unloaded_front_load,
+            "unloaded_rear_load": r.unloaded_rear_load,
+        }
+
     def error(self, r: WheeledSegments, values: ScenarioValues, v: int, j: int) -> Diagnostic:
         check = CHECKS[int(r.failure[v, j]) - 1]
         direction = check.direction

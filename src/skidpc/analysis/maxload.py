@@ -1,0 +1,224 @@
+"""The maximum load for the conditions (extensions.md C-3), through the array path.
+
+A turn weight L is feasible on segment j when segment j, run at ``turn_weight = L`` with
+every extension the scenario enables, has no error diagnostic, both slips are at most
+``max_slip``, the axle limits hold, with braking both stopping speeds reach MinSpeed, and
+with ``required_trips`` the rut limit is reached no sooner. Segments are independent in
+the model (each one's mobility and rut depend on its own inputs), so one evaluation of the
+whole trail over a grid of loads — a sweep with the loads on the variant axis — gives the
+feasibility of every segment at every load at once; each bisection step is one more
+evaluation, for the trail and every segment together.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+from ..results import MaxLoad, SegmentMaxLoad
+from ..scenario import Scenario
+from .pipeline import Evaluation, evaluate, result_of
+from .values import ScenarioValues, require_us
+
+FloatArray = npt.NDArray[np.float64]
+BoolArray = npt.NDArray[np.bool_]
+
+GRID_STEP = 100.0  # lb
+CAP_FACTOR = 3.0  # the grid ends at the largest point <= 3 x the empty machine's weight
+TOLERANCE = 1.0  # lb, the bisection stops when the bracket is this narrow
+DEFAULT_MAX_SLIP = 0.55
+#: Binding constraints after the error diagnostic's own code, in the order C-3 ranks them.
+BINDING_ORDER = (
+    "max_slip_exceeded",
+    "rear_front_ratio_exceeded",
+    "axle_load_exceeded",
+    "stopping_speed_below_min",
+    "rut_trips_short",
+)
+_TURN_WEIGHT = ("operation", "turn_weight", None)
+
+
+@dataclass(frozen=True)
+class Limits:
+    """The [max_load] table's limits in US units (None: not given)."""
+
+    max_slip: float = DEFAULT_MAX_SLIP
+    required_trips: int | None = None
+    max_rear_front_ratio: float | None = None
+    max_front_axle_load: float | None = None
+    max_rear_axle_load: float | None = None
+
+    @classmethod
+    def of(cls, sc: Scenario) -> Limits:
+        table = getattr(sc, "max_load", None)
+        if table is None:
+            return cls()
+        values = {k: getattr(table, k, None) for k in cls.__dataclass_fields__}
+        return cls(**{k: v for k, v in values.items() if v is not None})
+
+
+def _evaluate(us: Scenario, loads: FloatArray) -> Evaluation:
+    return evaluate(ScenarioValues(us, {_TURN_WEIGHT: np.asarray(loads, dtype=float)}))
+
+
+def binding_codes(ev: Evaluation, limits: Limits) -> npt.NDArray[Any]:
+    """The binding constraint of every (load, segment): None where feasible, else the
+    error's code or the first violated limit of :data:`BINDING_ORDER`."""
+    m = ev.model.limits(ev.segments)
+    failure: npt.NDArray[np.intp] = ev.segments.failure
+    codes = np.array([c.code for c in ev.model.checks] + [None], dtype=object)
+    out: npt.NDArray[Any] = codes[failure - 1]  # failure 0 → the last entry, None
+    if ev.rut is not None:  # a limit not below the clearance refuses the rut analysis
+        blocked = ev.max_rut_depth >= ev.clearance[:, None]
+        free: BoolArray = np.asarray(out == None)  # noqa: E711
+        out = np.where(free & blocked, "rut_exceeds_clearance", out)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        slip = np.maximum(m["slip"], m["unloaded_slip"]) > limits.max_slip
+        ratio = np.zeros_like(slip)
+        axle = np.zeros_like(slip)
+        if limits.max_rear_front_ratio is not None:
+            ratio = m["rear_load"] / m["front_load"] > limits.max_rear_front_ratio
+        if limits.max_front_axle_load is not None:
+            axle |= (
+                np.maximum(m["front_load"], m["unloaded_front_load"]) > limits.max_front_axle_load
+            )
+        if limits.max_rear_axle_load is not None:
+            axle |= np.maximum(m["rear_load"], m["unloaded_rear_load"]) > limits.max_rear_axle_load
+        stopping = m.get("stopping_short", np.zeros_like(slip))
+        trips = np.zeros_like(slip)
+        if limits.required_trips is not None and ev.rut is not None:
+            trips = ev.rut.passes < limits.required_trips
+    for code, violated in zip(BINDING_ORDER, (slip, ratio, axle, stopping, trips), strict=True):
+        empty: BoolArray = np.asarray(out == None)  # noqa: E711
+        out = np.where(empty & np.asarray(violated, dtype=bool), code, out)
+    return out
+
+
+def _first_failing(binding: npt.NDArray[Any]) -> tuple[int | None, str | None]:
+    """(1-based segment, code) of the first segment that fails in a row, or (None, None)."""
+    failing = np.flatnonzero(binding != None)  # noqa: E711
+    if failing.size == 0:
+        return None, None
+    return int(failing[0]) + 1, str(binding[failing[0]])
+
+
+@dataclass
+class _Search:
+    """Grid outcome of one feasibility row (a segment, or the whole trail)."""
+
+    feasible: BoolArray  # over the grid
+
+    def extremes(self) -> tuple[int | None, int | None, bool]:
+        idx = np.flatnonzero(self.feasible)
+        if idx.size == 0:
+            return None, None, True
+        lo, hi = int(idx[0]), int(idx[-1])
+        return lo, hi, bool(self.feasible[lo : hi + 1].all())
+
+
+def _bisect(
+    us: Scenario, limits: Limits, a: FloatArray, b: FloatArray, rows: list[int | None]
+) -> tuple[FloatArray, FloatArray]:
+    """Bisect every bracket [a, b] (a feasible, b not, or the reverse) until b − a ≤ 1 lb,
+    all rows in one evaluation per step; row k tests segment ``rows[k]`` (None: the trail).
+    Returns the feasible and the infeasible end of each bracket."""
+    good, bad = a.copy(), b.copy()
+    while np.any(np.abs(bad - good) > TOLERANCE):
+        mid = (good + bad) / 2.0
+        ok = _feasible_rows(us, limits, mid, rows)
+        narrowing = np.abs(bad - good) > TOLERANCE
+        good = np.where(narrowing & ok, mid, good)
+        bad = np.where(narrowing & ~ok, mid, bad)
+    return good, bad
+
+
+def _feasible_rows(
+    us: Scenario, limits: Limits, loads: FloatArray, rows: list[int | None]
+) -> BoolArray:
+    binding = binding_codes(_evaluate(us, loads), limits)
+    return np.array(
+        [
+            bool((binding[k] == None).all()) if j is None else binding[k, j] is None  # noqa: E711
+            for k, j in enumerate(rows)
+        ]
+    )
+
+
+def _refine(
+    us: Scenario, limits: Limits, grid: FloatArray, searches: list[_Search], rows: list[int | None]
+) -> list[dict[str, Any]]:
+    """Maximum, minimum, binding constraint and contiguity of every search row."""
+    ext = [s.extremes() for s in searches]
+    n = len(rows)
+    out: list[dict[str, Any]] = []
+    up_a = np.array([grid[e[1]] if e[1] is not None else 0.0 for e in ext])
+    up_b = np.where(
+        [e[1] is not None and e[1] < grid.size - 1 for e in ext], up_a + GRID_STEP, up_a
+    )
+    down_good = np.array([grid[e[0]] if e[0] is not None else 0.0 for e in ext])
+    down_bad = np.where(
+        [e[0] is not None and e[0] > 0 for e in ext], down_good - GRID_STEP, down_good
+    )
+    good, bad = _bisect(
+        us, limits, np.concatenate([up_a, down_good]), np.concatenate([up_b, down_bad]), rows * 2
+    )
+    final = binding_codes(_evaluate(us, np.concatenate([bad[:n], grid[:1].repeat(n)])), limits)
+    for k, (low, high, contiguous) in enumerate(ext):
+        j = rows[k]
+        if high is None:  # nothing passes: the reason at L = 0
+            seg, code = _reason(final[n + k], j)
+            out.append(
+                {
+                    "turn_weight": None,
+                    "segment": seg,
+                    "binding": code,
+                    "min_turn_weight": None,
+                    "contiguous": True,
+                }
+            )
+            continue
+        at_cap = high == grid.size - 1
+        seg, code = (None, "search_limit") if at_cap else _reason(final[k], j)
+        out.append(
+            {
+                "turn_weight": float(grid[high] if at_cap else good[k]),
+                "segment": seg,
+                "binding": code,
+                "min_turn_weight": None if low == 0 else float(good[n + k]),
+                "contiguous": contiguous,
+            }
+        )
+    return out
+
+
+def _reason(binding_row: npt.NDArray[Any], j: int | None) -> tuple[int | None, str | None]:
+    if j is None:
+        return _first_failing(binding_row)
+    return j + 1, None if binding_row[j] is None else str(binding_row[j])
+
+
+def max_load(sc: Scenario) -> MaxLoad:
+    """The C-3 maximum load of a US scenario (US units), with each segment's own."""
+    us = require_us(sc, "max_load")
+    limits = Limits.of(us)
+    weight = float(us.vehicle.weight)
+    grid = np.arange(0.0, np.floor(CAP_FACTOR * weight / GRID_STEP) * GRID_STEP + 1.0, GRID_STEP)
+    binding = binding_codes(_evaluate(us, grid), limits)
+    feasible = binding == None  # noqa: E711
+    S = feasible.shape[1]
+    rows: list[int | None] = [*range(S), None]
+    searches = [_Search(feasible[:, j]) for j in range(S)] + [_Search(feasible.all(axis=1))]
+    found = _refine(us, limits, grid, searches, rows)
+    trail = found[-1]
+    summary = None
+    if trail["turn_weight"] is not None:
+        at_max = result_of(_evaluate(us, np.array([trail["turn_weight"]])))
+        summary = at_max.summary
+    segments = [
+        SegmentMaxLoad(index=j + 1, **{k: v for k, v in f.items() if k != "segment"})
+        for j, f in enumerate(found[:-1])
+    ]
+    return MaxLoad(**trail, segments=segments, summary=summary)
