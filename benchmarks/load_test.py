@@ -1,27 +1,40 @@
 """Load test of ``POST /api/run`` on loopback (not a test; bounded in count and time).
 
 Starts ``skidpc serve`` on 127.0.0.1 and a free port in a subprocess, sends N requests
-(default 1,000) of the bundled example from C concurrent clients (default 20), and prints
-p50/p99 latency and the error count. Stops after ``--max-seconds`` whatever happens.
+(default 1,000) of the bundled example (``skidpc/web/static/example.json``) from C
+concurrent clients (default 20), each on its own keep-alive connection, and prints the
+p50/p99 latency seen by the clients, the median server time of the app (its
+``Server-Timing: app;dur=`` header), the CPU time of the server and of this client, and
+the error count. Stops after ``--max-seconds`` whatever happens.
+
+The default client (``--client raw``) writes one pre-encoded HTTP/1.1 request per call
+on an asyncio stream and reads the response by its Content-Length: on a small machine the
+load generator shares the CPUs with the server, and ``--client httpx`` spends several
+times more CPU per request than the server it measures.
 
     python benchmarks/load_test.py [--requests 1000] [--clients 20] [--max-seconds 120]
+                                   [--client raw|httpx]
 """
 
 from __future__ import annotations
 
 import argparse
 import asyncio
+import json
+import os
 import socket
 import statistics
 import subprocess
 import sys
 import time
-import tomllib
+from collections.abc import Iterator
+from importlib import resources
 from pathlib import Path
 
 import httpx
 
-EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "cable_skidder.toml"
+EXAMPLE = resources.files("skidpc.web") / "static" / "example.json"
+PATH = "/api/run"
 
 
 def free_port() -> int:
@@ -40,34 +53,111 @@ def wait_until_up(url: str, deadline: float) -> None:
     raise SystemExit("server did not start")
 
 
-async def drive(
-    url: str, scenario: dict[str, object], total: int, clients: int, deadline: float
-) -> tuple[list[float], int]:
-    """``clients`` concurrent connections sending ``total`` requests in all."""
-    latencies: list[float] = []
-    failures = 0
-    queue = iter(range(total))
+def server_ms(headers: dict[str, str]) -> float | None:
+    """The ``app;dur=`` of a ``Server-Timing`` header [ms], if any."""
+    for metric in headers.get("server-timing", "").split(","):
+        name, _, params = metric.strip().partition(";")
+        if name == "app" and params.startswith("dur="):
+            return float(params[4:])
+    return None
 
-    async def client(http: httpx.AsyncClient) -> None:
-        nonlocal failures
+
+class Tally:
+    def __init__(self) -> None:
+        self.latencies: list[float] = []
+        self.server: list[float] = []
+        self.failures = 0
+
+    def add(self, seconds: float, ok: bool, headers: dict[str, str]) -> None:
+        self.latencies.append(seconds)
+        self.failures += not ok
+        ms = server_ms(headers)
+        if ms is not None:
+            self.server.append(ms)
+
+
+async def raw_client(
+    port: int, request: bytes, queue: Iterator[int], tally: Tally, deadline: float
+) -> None:
+    """One keep-alive connection sending ``request`` until the queue is empty."""
+    reader, writer = await asyncio.open_connection("127.0.0.1", port)
+    try:
         for _ in queue:
             if time.monotonic() > deadline:
                 return
             t0 = time.perf_counter()
+            ok, headers = False, {}
             try:
-                ok = (await http.post("/api/run", json=scenario)).status_code == 200
-            except httpx.HTTPError:
-                ok = False
-            latencies.append(time.perf_counter() - t0)
-            failures += not ok
+                writer.write(request)
+                head = await reader.readuntil(b"\r\n\r\n")
+                status, *lines = head.decode("latin-1").split("\r\n")
+                for line in lines:
+                    key, sep, value = line.partition(":")
+                    if sep:
+                        headers[key.strip().lower()] = value.strip()
+                await reader.readexactly(int(headers.get("content-length", "0")))
+                ok = status.split(" ")[1] == "200"
+            except (OSError, asyncio.IncompleteReadError, ValueError, IndexError):
+                tally.add(time.perf_counter() - t0, False, {})
+                return
+            tally.add(time.perf_counter() - t0, ok, headers)
+    finally:
+        writer.close()
 
+
+async def httpx_client(
+    http: httpx.AsyncClient, body: bytes, queue: Iterator[int], tally: Tally, deadline: float
+) -> None:
+    for _ in queue:
+        if time.monotonic() > deadline:
+            return
+        t0 = time.perf_counter()
+        try:
+            r = await http.post(PATH, content=body, headers={"content-type": "application/json"})
+            ok, headers = r.status_code == 200, dict(r.headers)
+        except httpx.HTTPError:
+            ok, headers = False, {}
+        tally.add(time.perf_counter() - t0, ok, headers)
+
+
+async def drive(
+    port: int, body: bytes, total: int, clients: int, deadline: float, kind: str
+) -> Tally:
+    """``clients`` concurrent connections sending ``total`` requests in all."""
+    tally = Tally()
+    queue = iter(range(total))
+    timeout = max(1.0, deadline - time.monotonic())
+    if kind == "raw":
+        request = (
+            f"POST {PATH} HTTP/1.1\r\nHost: 127.0.0.1:{port}\r\n"
+            f"Content-Type: application/json\r\nContent-Length: {len(body)}\r\n\r\n"
+        ).encode() + body
+        await asyncio.wait_for(
+            asyncio.gather(
+                *(raw_client(port, request, queue, tally, deadline) for _ in range(clients))
+            ),
+            timeout=timeout,
+        )
+        return tally
     limits = httpx.Limits(max_connections=clients)
+    url = f"http://127.0.0.1:{port}"
     async with httpx.AsyncClient(base_url=url, timeout=10, limits=limits) as http:
         await asyncio.wait_for(
-            asyncio.gather(*(client(http) for _ in range(clients))),
-            timeout=max(1.0, deadline - time.monotonic()),
+            asyncio.gather(
+                *(httpx_client(http, body, queue, tally, deadline) for _ in range(clients))
+            ),
+            timeout=timeout,
         )
-    return latencies, failures
+    return tally
+
+
+def cpu_seconds(pid: int) -> float:
+    """User + system CPU time of a process [s] (Linux ``/proc``; NaN elsewhere)."""
+    try:
+        fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+        return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+    except (OSError, IndexError, ValueError):
+        return float("nan")
 
 
 def main() -> None:
@@ -75,38 +165,45 @@ def main() -> None:
     parser.add_argument("--requests", type=int, default=1000)
     parser.add_argument("--clients", type=int, default=20)
     parser.add_argument("--max-seconds", type=float, default=120.0)
+    parser.add_argument("--client", choices=("raw", "httpx"), default="raw")
     args = parser.parse_args()
-    scenario = tomllib.loads(EXAMPLE.read_text())
+    body = json.dumps(json.loads(EXAMPLE.read_text(encoding="utf-8"))).encode()
     port = free_port()
-    url = f"http://127.0.0.1:{port}"
     server = subprocess.Popen(
         [sys.executable, "-m", "skidpc.cli", "serve", "--host", "127.0.0.1", "--port", str(port)],
         stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL,
     )
     deadline = time.monotonic() + args.max_seconds
-    latencies: list[float] = []
-    failures = 0
+    tally = Tally()
     try:
-        wait_until_up(url, time.monotonic() + 30)
+        wait_until_up(f"http://127.0.0.1:{port}", time.monotonic() + 30)
         # Warm-up, not counted: the first requests pay for imports and caches.
-        asyncio.run(drive(url, scenario, args.clients, args.clients, deadline))
+        asyncio.run(drive(port, body, 5 * args.clients, args.clients, deadline, args.client))
+        server_cpu, client_cpu = cpu_seconds(server.pid), time.process_time()
         t0 = time.perf_counter()
-        latencies, failures = asyncio.run(
-            drive(url, scenario, args.requests, args.clients, deadline)
-        )
+        tally = asyncio.run(drive(port, body, args.requests, args.clients, deadline, args.client))
         wall = time.perf_counter() - t0
+        server_cpu = cpu_seconds(server.pid) - server_cpu
+        client_cpu = time.process_time() - client_cpu
     finally:
         server.terminate()
         server.wait(10)
-    done = len(latencies)
-    q = statistics.quantiles(latencies, n=100) if done >= 2 else [float("nan")] * 99
+    done = len(tally.latencies)
+    q = statistics.quantiles(tally.latencies, n=100) if done >= 2 else [float("nan")] * 99
+    app = statistics.median(tally.server) if tally.server else float("nan")
+    per = 1000 / max(done, 1)
     print(
-        f"POST /api/run: {done} requests from {args.clients} clients in {wall:.1f} s "
-        f"({done / wall:,.0f} req/s)"
+        f"POST {PATH}: {done} requests from {args.clients} clients ({args.client}) in "
+        f"{wall:.1f} s ({done / wall:,.0f} req/s)"
     )
     print(
-        f"  p50 {q[49] * 1000:.1f} ms, p99 {q[98] * 1000:.1f} ms, errors {failures + args.requests - done}"
+        f"  p50 {q[49] * 1000:.1f} ms, p99 {q[98] * 1000:.1f} ms, "
+        f"errors {tally.failures + args.requests - done}"
+    )
+    print(
+        f"  server time (Server-Timing app) median {app:.2f} ms; CPU per request: "
+        f"server {server_cpu * per:.2f} ms, client {client_cpu * per:.2f} ms"
     )
 
 

@@ -10,9 +10,15 @@ from typing import Any
 import openpyxl
 import pytest
 from fastapi.testclient import TestClient
+from typer.testing import CliRunner
 
-from skidpc.analysis import run
-from skidpc.scenario import validate_scenario
+from skidpc.analysis import run, rut_curves
+from skidpc.catalogue import catalogue_json, load_catalogue, resolver
+from skidpc.cli import app as cli
+from skidpc.compare import compare, with_machine
+from skidpc.report import grid_rows, summary_rows
+from skidpc.scenario import FIELD_QUANTITIES, validate_scenario
+from skidpc.units import UNIT_LABELS
 from skidpc.web.app import MAX_BODY_BYTES, create_app
 
 from .conftest import CASES, load_toml
@@ -71,11 +77,101 @@ def test_validate_ok(client: TestClient, scenario: dict[str, Any]) -> None:
 
 
 def test_rut_curve(client: TestClient) -> None:
-    r = client.post("/api/rut-curve", json=load_toml(CASES / "forwarder_us.toml"))
-    seg = r.json()["segments"][0]
+    raw = load_toml(CASES / "forwarder_us.toml")
+    body = client.post("/api/rut-curve", json=raw).json()
+    seg = body["segments"][0]
     assert seg["passes"] == 52 and seg["max_rut_depth"] == 5
     assert len(seg["rut_depth_after_round_trip"]) == 500
     assert seg["rut_depth_after_round_trip"][51] < 5 <= seg["rut_depth_after_round_trip"][52]
+    # The JSON of 'skidpc rut --format json', with the run's result JSON beside it.
+    out = CliRunner().invoke(cli, ["rut", str(CASES / "forwarder_us.toml"), "--format", "json"])
+    assert out.exit_code == 0, out.output
+    assert {k: v for k, v in body.items() if k != "result"} == json.loads(out.stdout)
+    assert body["rut_unit"] == "in"
+    assert body["result"] == run(validate_scenario(raw)).to_dict()
+
+
+def test_rut_curve_in_si(client: TestClient) -> None:
+    body = client.post("/api/rut-curve?units=si", json=load_toml(CASES / "forwarder_us.toml"))
+    seg = body.json()["segments"][0]
+    assert body.json()["rut_unit"] == "cm" and body.json()["result"]["units"] == "si"
+    assert seg["max_rut_depth"] == pytest.approx(5 * 2.54, rel=1e-12)
+    assert seg["passes"] == 52  # the same trips, whatever the units
+
+
+def test_rut_curve_needs_rut_limits(client: TestClient, scenario: dict[str, Any]) -> None:
+    for s in scenario["segment"]:
+        s.pop("max_rut_depth", None)
+    r = client.post("/api/rut-curve", json=scenario)
+    assert r.status_code == 422 and "max_rut_depth" in r.json()["detail"]
+
+
+def test_report_is_the_library_rendering_of_one_run(client: TestClient) -> None:
+    raw = load_toml(CASES / "forwarder_us.toml")
+    sc = validate_scenario(raw)
+    body = client.post("/api/report?units=si", json=raw).json()
+    result, curves, limits = rut_curves(sc, "si")
+    assert body["result"] == result.to_dict()
+    assert [(r["quantity"], r["unit"], r["values"], r["decimals"]) for r in body["grid"]] == [
+        (q, u, v, d) for q, u, v, d in grid_rows(result)
+    ]
+    assert [(r["quantity"], r["unit"], r["value"], r["decimals"]) for r in body["summary"]] == [
+        (q, u, v, d) for q, u, v, d in summary_rows(result)
+    ]
+    assert curves is not None and limits is not None
+    first = body["rut"]["segments"][0]
+    assert first["rut_depth_after_round_trip"] == curves[0].tolist()
+    assert first["max_rut_depth"] == pytest.approx(limits[0], rel=1e-15)
+    assert body["labels"]["force"] == "kN" and body["labels"]["trail_length"] == "m"
+    # the profile: horizontal distance and elevation of every segment end, in metres
+    d = [s["distance"] * 0.3048 for s in raw["segment"]]
+    assert body["profile"]["horizontal"][0] == 0 and len(body["profile"]["elevation"]) == len(d) + 1
+    assert body["profile"]["horizontal"][-1] <= sum(d) + 1e-9
+
+
+def test_report_without_rut_limits(client: TestClient, scenario: dict[str, Any]) -> None:
+    for s in scenario["segment"]:
+        s.pop("max_rut_depth", None)
+    body = client.post("/api/report", json=scenario).json()
+    assert body["rut"] is None
+    summary = run(validate_scenario(scenario)).summary
+    assert summary is not None
+    assert body["result"]["summary"]["turn_time"] == pytest.approx(summary.turn_time, rel=1e-12)
+
+
+def test_fields_give_each_units_kind_and_labels(client: TestClient) -> None:
+    body = client.get("/api/fields").json()
+    assert body["fields"]["vehicle.weight"] == "weight"
+    assert body["fields"]["tires.front_inflation"] == "pressure"
+    assert body["fields"]["gears.drawbar_pull"] == "weight"
+    assert body["fields"]["operation.terminal_time"] == "time"
+    assert body["fields"]["segment.slope"] == "percent"
+    assert "vehicle.ply_rating" not in body["fields"]  # a count: no unit
+    assert body["fields"] == {f"{s}.{k}": kind for (s, k), kind in FIELD_QUANTITIES.items()}
+    assert body["labels"]["slash"] == {"us": "tons/acre", "si": "t/ha"}
+    assert body["labels"] == {k: {"us": us, "si": si} for k, (us, si) in UNIT_LABELS.items()}
+
+
+def test_fields_agree_with_the_schema(client: TestClient) -> None:
+    fields = client.get("/api/fields").json()["fields"]
+    schema = client.get("/api/schema").json()
+    props = schema["$defs"]["Segment"]["properties"]
+    assert props["cone_index"]["x-unit"] == fields["segment.cone_index"] == "pressure"
+    assert props["distance"]["x-unit"] == fields["segment.distance"] == "trail_length"
+
+
+def test_vehicles_are_the_cli_catalogue_json(client: TestClient) -> None:
+    listed = client.get("/api/vehicles").json()
+    out = CliRunner().invoke(cli, ["vehicles", "--format", "json"])
+    assert out.exit_code == 0, out.output
+    assert listed == json.loads(out.stdout) == catalogue_json(load_catalogue())
+    d6t = {m["name"]: m for m in listed}["tracked-skidder-cat-d6t-class"]
+    assert d6t["kind"] == "tracked_skidder" and d6t["origin"] == "built-in"
+    vehicle = resolver()("tracked-skidder-cat-d6t-class")
+    assert vehicle is not None
+    assert (
+        d6t["weight_lb"] == vehicle["weight"] and d6t["engine_power_hp"] == vehicle["engine_power"]
+    )
 
 
 def test_vehicles(client: TestClient) -> None:
@@ -84,6 +180,9 @@ def test_vehicles(client: TestClient) -> None:
     name = machines[0]["name"]
     one = client.get(f"/api/vehicles/{name}").json()
     assert one["vehicle"]["kind"] == machines[0]["kind"]
+    # the machine's catalogue row, then its [vehicle] table in the units asked for
+    assert {k: v for k, v in one.items() if k not in ("units", "vehicle")} == machines[0]
+    assert one["units"] == "us" and one["vehicle"]["weight"] == machines[0]["weight_lb"]
     si = client.get(f"/api/vehicles/{name}?units=si").json()
     # weights convert lb → kg
     assert si["vehicle"]["weight"] == pytest.approx(
@@ -124,6 +223,10 @@ def test_compare(client: TestClient, scenario: dict[str, Any]) -> None:
     ][:2]
     r = client.post("/api/compare", json={"scenario": scenario, "presets": names})
     assert r.status_code == 200 and r.json()["machines"] == names
+    resolve = resolver()
+    expected = compare([(n, with_machine(scenario, n, resolve, "scenario")) for n in names])
+    assert r.json() == expected.to_dict()
+    assert r.json()["rows"][0]["quantity"] == "Mean speed loaded" and len(r.json()["results"]) == 2
     bad = client.post("/api/compare", json={"scenario": scenario, "presets": ["x", "y"]})
     assert bad.status_code == 422 and "no catalogue machine named 'x'" in bad.json()["detail"]
 
@@ -180,11 +283,20 @@ def test_openapi_documents_the_api(client: TestClient) -> None:
         "/api/rut-curve",
         "/api/vehicles",
         "/api/vehicles/{name}",
+        "/api/fields",
+        "/api/report",
         "/api/schema",
         "/api/export/xlsx",
         "/api/export/toml",
     ):
         assert p in paths
+
+
+def test_server_timing(client: TestClient, scenario: dict[str, Any]) -> None:
+    r = client.post("/api/run", json=scenario)
+    name, _, dur = r.headers["server-timing"].partition(";dur=")
+    assert name == "app" and 0 < float(dur) < 10_000
+    assert "server-timing" in client.get("/api/vehicles/no-such-machine").headers
 
 
 def test_streamed_body_size_limit(client: TestClient) -> None:
