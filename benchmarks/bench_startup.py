@@ -50,41 +50,57 @@ def wall_time(command: list[str]) -> float:
     return elapsed
 
 
+def load_average() -> str:
+    """The 1-minute load average (other work on the machine inflates every figure)."""
+    return f"{os.getloadavg()[0]:.2f}" if hasattr(os, "getloadavg") else "?"
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--runs", type=int, default=10, help="runs per command (median)")
     args = parser.parse_args()
     skidpc = skidpc_command()
-    baseline = ("python -c 'import numpy, pydantic'", None)
+    base_name = "python -c 'import numpy, pydantic'"
+    # ``import pydantic`` defers pydantic's model machinery until a model is built; the
+    # second row loads it, as any validation does (for information: no target).
     commands: dict[str, tuple[list[str], float | None]] = {
-        baseline[0]: ([sys.executable, "-c", "import numpy, pydantic"], None),
+        base_name: ([sys.executable, "-c", "import numpy, pydantic"], None),
+        "python -c 'import numpy, pydantic.main'": (
+            [sys.executable, "-c", "import numpy, pydantic.main"],
+            None,
+        ),
         "skidpc --version": ([*skidpc, "--version"], 0.1),
         f"skidpc validate {EXAMPLE}": ([*skidpc, "validate", EXAMPLE], 0.1),
         f"skidpc run {EXAMPLE}": ([*skidpc, "run", EXAMPLE], 0.2),
     }
+    load_before = load_average()
     times: dict[str, list[float]] = {name: [] for name in commands}
     for command, _ in commands.values():  # warm-up: bytecode caches, file system
         wall_time(command)
-    for _ in range(args.runs):
+    for _ in range(args.runs):  # interleaved, so that a busy spell hits every command
         for name, (command, _) in commands.items():
             times[name].append(wall_time(command))
     medians = {name: statistics.median(t) for name, t in times.items()}
-    base = medians[baseline[0]]
+    base = medians[base_name]
 
     print(f"skidpc start-up: median of {args.runs} runs each ({' '.join(skidpc)})")
+    print(f"load average {load_before} before, {load_average()} after")
     width = max(len(name) for name in commands)
-    print(f"{'command':<{width}}  {'median s':>9}  {'- base s':>9}  {'target s':>9}  result")
+    print(f"{'command':<{width}}  {'median s':>8}  {'- base s':>8}  {'target':>7}  result")
     failed = False
     for name, (_, target) in commands.items():
         median = medians[name]
         if target is None:
-            print(f"{name:<{width}}  {median:9.3f}  {'(base)':>9}  {'':>9}")
+            diff, note = (
+                ("", "baseline") if name == base_name else (f"{median - base:+.3f}", "info")
+            )
+            print(f"{name:<{width}}  {median:8.3f}  {diff:>8}  {'':>7}  {note}")
             continue
         ok = median - base <= target
         failed |= not ok
         print(
-            f"{name:<{width}}  {median:9.3f}  {median - base:+9.3f}  "
-            f"{'≤ ' + format(target, '.1f'):>9}  {'pass' if ok else 'FAIL'}"
+            f"{name:<{width}}  {median:8.3f}  {median - base:+8.3f}  "
+            f"{'≤ ' + format(target, '.1f'):>7}  {'pass' if ok else 'FAIL'}"
         )
     print("all targets met" if not failed else "some targets missed")
     return 1 if failed else 0
