@@ -362,3 +362,75 @@ def test_nothing_computed_when_one_of_many_is_bad(
 def test_tomllib_roundtrip_of_examples() -> None:
     for p in EXAMPLES.glob("*.toml"):
         tomllib.loads(p.read_text())
+
+
+# ---------------------------------------------------------------- the rut curve outputs
+def test_rut_table_rows_follow_step() -> None:
+    from skidpc.models.rut import MAX_ROUND_TRIPS
+    from skidpc.report import rut_table_trips
+
+    assert rut_table_trips(0) == sorted({1, *range(25, MAX_ROUND_TRIPS + 1, 25)})
+    assert rut_table_trips(200, 500) == [1, 200, 400, 500]
+    r = invoke("rut", str(EXAMPLES / "forwarder.toml"), "--step", "200")
+    assert r.exit_code == 0, r.output
+    rows = [line.split("│")[1].strip() for line in r.output.splitlines() if line.count("│") > 2]
+    assert rows == ["1", "200", "400", "500", "trips to limit"]
+
+
+def test_rut_csv_has_every_round_trip_at_full_precision() -> None:
+    j = invoke("rut", str(EXAMPLES / "forwarder.toml"), "--format", "json")
+    c = invoke("rut", str(EXAMPLES / "forwarder.toml"), "--format", "csv")
+    assert j.exit_code == c.exit_code == 0
+    lines = c.output.splitlines()
+    segments = json.loads(j.output)["segments"]
+    assert lines[0] == "round_trip," + ",".join(f"segment_{s['index']}_rut_in" for s in segments)
+    assert len(lines) == 501
+    last = [float(v) for v in lines[-1].split(",")[1:]]
+    assert last == [s["rut_depth_after_round_trip"][-1] for s in segments]
+
+
+def test_rut_refuses_a_trail_without_limits() -> None:
+    assert_refused(
+        invoke("rut", str(CASES / "err_cable_load_exceeds_us.toml")),
+        "rut depth needs max_rut_depth on every segment",
+    )
+
+
+# ---------------------------------------------------------------- sale unit arithmetic
+def test_sale_unit_table_uses_the_library_totals(tmp_path: Path) -> None:
+    unit = tmp_path / "unit.toml"
+    unit.write_text(
+        'title = "U"\nvolume_unit = "mbf"\n'
+        f'[[trail]]\nname = "a"\nscenario = "{(CASES / "cable_skidder_us.toml").as_posix()}"\n'
+        "volume = 120\n"
+        f'[[trail]]\nname = "b"\nscenario = "{(CASES / "forwarder_us.toml").as_posix()}"\n'
+        "volume = 80\n"
+    )
+    from skidpc.sale_unit import analyse_unit, load_unit
+
+    result = analyse_unit(*load_unit(unit))
+    for t in result.trails:
+        assert t.cost is not None
+        assert t.cost_per_unit == t.cost / t.volume
+    assert result.cost_per_unit is not None
+    assert result.total_cost == result.cost_per_unit * result.total_volume
+    r = invoke("unit", str(unit))
+    assert r.exit_code == 0, r.output
+    total = next(line for line in r.output.splitlines() if "Unit (volume-weighted)" in line)
+    assert f"{result.total_cost:,.0f}" in total and f"{result.cost_per_unit:,.2f}" in total
+
+
+# ---------------------------------------------------------------- the package's shape
+def test_cli_modules_keep_the_size_rules() -> None:
+    import ast
+
+    import skidpc.cli
+
+    folder = Path(skidpc.cli.__file__).parent
+    for path in folder.glob("*.py"):
+        text = path.read_text()
+        assert len(text.splitlines()) <= 600, path.name
+        for node in ast.walk(ast.parse(text)):
+            if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef):
+                assert node.end_lineno is not None
+                assert node.end_lineno - node.lineno + 1 <= 80, f"{path.name}: {node.name}"
