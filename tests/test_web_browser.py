@@ -329,6 +329,56 @@ def test_impossible_slope_shows_the_diagnostic_at_its_segment(page: Any, api: ht
     assert "No production summary" in page.locator("#summary").inner_text()
 
 
+def _field_key(path: str) -> str:
+    """``vehicle.tires.width`` → ``tires.width``; ``segment[2].slope`` → ``segment.slope``
+    (the keys of ``/api/fields``)."""
+    parts = [p.split("[")[0] for p in path.split(".")]
+    return ".".join(parts[-2:]) if parts[0] != "vehicle" or len(parts) == 2 else ".".join(parts[1:])
+
+
+@pytest.mark.parametrize("units", ["us", "si"])
+def test_every_unit_shown_is_the_servers(page: Any, api: httpx.Client, units: str) -> None:
+    table = api.get("/api/fields").json()
+    if units == "si":
+        page.select_option('[id="f-units"]', "si")
+        page.wait_for_function("document.getElementById('f-vehicle.weight').value === '9979.03'")
+    shown = page.evaluate(
+        """() => [...document.querySelectorAll('.field .with-unit')].map(w => [
+             w.querySelector('[data-path]').dataset.path, w.querySelector('.u').textContent])"""
+    )
+    assert len(shown) > 20
+    for path, unit in shown:
+        kind = table["fields"].get(_field_key(path))
+        assert unit == (table["labels"][kind][units] if kind else ""), path
+    assert shown and dict(shown)["operation.terminal_time"] == "min"
+    headers = page.evaluate(
+        """() => [...document.querySelectorAll('#profile thead [data-field]')].map(e =>
+             [e.dataset.field, e.textContent])"""
+    )
+    for key, text in headers:
+        assert text == f"({table['labels'][table['fields'][key]][units]})"
+    gear_unit = "mph" if units == "us" else "km/h"
+    page.select_option('[id="f-vehicle.kind"]', "tracked_skidder")
+    page.wait_for_selector("#gears")
+    assert f"Speed {gear_unit}" in page.locator("#gears thead").inner_text()
+
+
+def test_the_page_declares_no_unit() -> None:
+    """Units reach the page only from the server (/api/fields, /api/report)."""
+    from skidpc.units import UNIT_LABELS
+
+    static = resources.files("skidpc.web") / "static"
+    js = (static / "app.js").read_text(encoding="utf-8")
+    html = (static / "index.html").read_text(encoding="utf-8")
+    assert "UNIT_LABELS = " not in js and "data-unit" not in html
+    for us, si in UNIT_LABELS.values():
+        # one-letter labels ("m", "s") are too common in code ("(m) =>", plurals) to look for
+        for text in {t for t in (us, si) if len(t) > 1}:
+            assert f'"{text}"' not in js and f"({text})" not in js, text
+            assert f">{text}<" not in html and f"({text})" not in html, text
+    assert "slip * 100" not in js and "Math.atan" not in js  # no arithmetic on results
+
+
 def test_switch_units_converts_the_values(page: Any) -> None:
     page.select_option('[id="f-units"]', "si")
     page.wait_for_function("document.getElementById('f-vehicle.weight').value === '9979.03'")

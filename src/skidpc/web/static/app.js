@@ -1040,10 +1040,10 @@ ${GEAR_COLS.map((c) => `<th scope="col">${esc(c.label)} <span class="u">${esc(un
     Plotly.react(
       "chart-slip",
       [
-        { type: "bar", x: segNames, y: result.segments.map((s) => s.loaded.slip * 100), name: "Loaded", marker: { color: "#1a5fb4" }, hovertemplate: "%{x}: %{y:.2f} %<extra>loaded</extra>" },
-        { type: "bar", x: segNames, y: result.segments.map((s) => s.unloaded.slip * 100), name: "Unloaded", marker: { color: "#e66100" }, hovertemplate: "%{x}: %{y:.2f} %<extra>unloaded</extra>" },
+        { type: "bar", x: segNames, y: result.segments.map((s) => s.loaded.slip), name: "Loaded", marker: { color: "#1a5fb4" }, hovertemplate: "%{x}: %{y:.2%}<extra>loaded</extra>" },
+        { type: "bar", x: segNames, y: result.segments.map((s) => s.unloaded.slip), name: "Unloaded", marker: { color: "#e66100" }, hovertemplate: "%{x}: %{y:.2%}<extra>unloaded</extra>" },
       ],
-      { ...baseLayout("Slip per segment"), barmode: "group", yaxis: { title: { text: "Slip (%)" }, rangemode: "tozero" } },
+      { ...baseLayout("Slip per segment"), barmode: "group", yaxis: { title: { text: "Slip" }, tickformat: ".0%", rangemode: "tozero" } },
       PLOT_CONFIG,
     );
     const rutEl = $("chart-rut");
