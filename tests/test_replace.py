@@ -188,7 +188,16 @@ def test_each_unit_declared_once() -> None:
     assert weight["x-unit"] == "weight" and weight["description"].endswith("[lb | kg]")
     assert schema["Operation"]["properties"]["operating_cost"]["description"].endswith("[$/hr]")
     for (section, field), kind in FIELD_QUANTITIES.items():
-        model = {"tires": "Tires", "gears": "Gear", "operation": "Operation", "segment": "Segment"}
+        model = {
+            "tires": "Tires",
+            "brakes": "Brakes",
+            "bogie_tracks": "BogieTracks",
+            "gears": "Gear",
+            "operation": "Operation",
+            "segment": "Segment",
+            "model": "ModelOptions",
+            "max_load": "MaxLoad",
+        }
         name = model.get(section, "TrackedSkidder")
         props = schema[name]["properties"]
         if field not in props:

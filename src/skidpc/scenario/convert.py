@@ -18,15 +18,21 @@ if TYPE_CHECKING:
 Converter = Callable[[float, str], float]
 
 
+#: Tables inside ``[vehicle]`` converted with their own section of :data:`FIELD_UNITS`.
+_VEHICLE_TABLES = ("tires", "brakes", "bogie_tracks")
+#: Top-level tables converted as ``[operation]`` is.
+_TOP_TABLES = ("operation", "model", "max_load")
+
+
 def _convert_table(section: str, table: Mapping[str, Any], convert: Converter) -> dict[str, Any]:
     out: dict[str, Any] = {}
     for key, value in table.items():
         kind = FIELD_UNITS.get((section, key))
         if kind is not None and isinstance(value, int | float) and not isinstance(value, bool):
             out[key] = convert(float(value), kind)
-        elif key == "tires" and isinstance(value, Mapping):
-            out[key] = _convert_table("tires", value, convert)
-        elif key == "gears" and isinstance(value, list):
+        elif section == "vehicle" and key in _VEHICLE_TABLES and isinstance(value, Mapping):
+            out[key] = _convert_table(key, value, convert)
+        elif section == "vehicle" and key == "gears" and isinstance(value, list):
             out[key] = [
                 _convert_table("gears", g, convert) if isinstance(g, Mapping) else g for g in value
             ]
@@ -53,13 +59,12 @@ _convert_tree = convert_tree
 
 
 def _convert_scenario(data: dict[str, Any], convert: Converter, units: str) -> dict[str, Any]:
-    return {
-        **data,
-        "units": units,
-        "vehicle": _convert_vehicle(data["vehicle"], convert),
-        "operation": _convert_table("operation", data["operation"], convert),
-        "segment": [_convert_table("segment", s, convert) for s in data["segment"]],
-    }
+    out = {**data, "units": units, "vehicle": _convert_vehicle(data["vehicle"], convert)}
+    for key in _TOP_TABLES:
+        if isinstance(data.get(key), Mapping):
+            out[key] = _convert_table(key, data[key], convert)
+    out["segment"] = [_convert_table("segment", s, convert) for s in data["segment"]]
+    return out
 
 
 def vehicle_from_us(vehicle: Mapping[str, Any], system: UnitSystem) -> dict[str, Any]:

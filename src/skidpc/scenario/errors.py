@@ -14,14 +14,19 @@ from typing import Any
 from pydantic import BaseModel
 
 from .schema import (
+    BOGIE_KINDS,
     TRACKED_KINDS,
     TRACKED_ONLY_FIELDS,
     VEHICLE_KINDS,
     WHEELED_KINDS,
     WHEELED_ONLY_FIELDS,
+    BogieTracks,
+    Brakes,
     ClambunkSkidder,
     Forwarder,
     Gear,
+    MaxLoad,
+    ModelOptions,
     Operation,
     RubberTiredSkidder,
     Scenario,
@@ -89,9 +94,13 @@ def _allowed_fields(raw: Mapping[str, Any], loc: tuple[int | str, ...]) -> list[
         (): Scenario,
         ("vehicle",): vehicle_model,
         ("vehicle", "tires"): Tires,
+        ("vehicle", "brakes"): Brakes,
+        ("vehicle", "bogie_tracks"): BogieTracks,
         ("vehicle", "gears"): Gear,
         ("operation",): Operation,
         ("segment",): Segment,
+        ("model",): ModelOptions,
+        ("max_load",): MaxLoad,
     }
     model = models.get(parent)
     return sorted(model.model_fields) if model else []
@@ -107,6 +116,11 @@ def describe_error(err: Mapping[str, Any], raw: Mapping[str, Any]) -> str:
         name = str(loc[-1])
         kind = raw["vehicle"].get("kind") if isinstance(raw.get("vehicle"), Mapping) else None
         if loc[0] == "vehicle" and len(loc) == 2:
+            if name == "bogie_tracks" and kind in VEHICLE_KINDS and kind not in BOGIE_KINDS:
+                return (
+                    f"{path}: a {kind} has no bogie; [vehicle.bogie_tracks] is for a "
+                    f"{' or '.join(BOGIE_KINDS)}"
+                )
             if name in TRACKED_ONLY_FIELDS and kind in WHEELED_KINDS:
                 return (
                     f"{path}: '{name}' is a tracked-machine field; a {kind} does not take it "

@@ -1,9 +1,10 @@
 """Field paths (``segment[2].cone_index``) and the changes :meth:`Scenario.replace` makes.
 
 A path names one field of a scenario, as error messages do: ``title``,
-``vehicle.weight``, ``vehicle.tires.diameter``, ``vehicle.gears[2].speed``,
-``operation.turn_weight``, ``segment[2].cone_index``; gears and segments are counted
-from 1, and ``[*]`` means every gear or segment.
+``vehicle.weight``, ``vehicle.tires.diameter``, ``vehicle.brakes.brake_power``,
+``vehicle.bogie_tracks.width``, ``vehicle.gears[2].speed``, ``operation.turn_weight``,
+``segment[2].cone_index``, ``model.traction``, ``max_load.max_slip``; gears and segments
+are counted from 1, and ``[*]`` means every gear or segment.
 """
 
 from __future__ import annotations
@@ -21,9 +22,11 @@ from pydantic.fields import FieldInfo
 
 from .errors import ScenarioError, close_match
 from .schema import (
+    BOGIE_KINDS,
     FIELD_UNITS,
     SECTION_MODELS,
     VEHICLE_MODELS,
+    VEHICLE_TABLES,
     TrackedSkidder,
     WheeledVehicle,
 )
@@ -31,11 +34,18 @@ from .schema import (
 if TYPE_CHECKING:
     from .schema import Scenario
 
-Section = Literal["", "vehicle", "tires", "gears", "operation", "segment"]
+Section = Literal[
+    "", "vehicle", "tires", "brakes", "bogie_tracks", "gears", "operation", "segment", "model",
+    "max_load",
+]  # fmt: skip
 
+#: Tables inside ``[vehicle]`` whose fields are ``vehicle.TABLE.FIELD`` (gears aside).
+_VEHICLE_SUBTABLES = ("tires", "brakes", "bogie_tracks")
+#: Top-level tables, besides the list of segments, whose fields are ``TABLE.FIELD``.
+_TOP_TABLES = ("vehicle", "operation", "model", "max_load")
 #: Every field a vehicle of some kind takes, but its tables.
 _VEHICLE_FIELDS = sorted(
-    {n for m in VEHICLE_MODELS.values() for n in m.model_fields} - {"tires", "gears"}
+    {n for m in VEHICLE_MODELS.values() for n in m.model_fields} - set(VEHICLE_TABLES)
 )
 _SECTION_FIELDS: dict[str, list[str]] = {
     "": ["title", "units"],
@@ -47,6 +57,18 @@ _FIXED = {
     ("", "units"): "the numbers would keep their values; convert with scenario_in_units",
     ("vehicle", "kind"): "the fields differ between kinds; start from a scenario of that kind",
     ("vehicle", "preset"): "the catalogue machine was merged in when the file was read",
+}
+#: An example path for each table, for the message of a path that names a table.
+_EXAMPLE = {
+    "vehicle": "vehicle.weight",
+    "operation": "operation.turn_weight",
+    "segment": "segment[2].slope",
+    "model": "model.traction",
+    "max_load": "max_load.max_slip",
+    "tires": "vehicle.tires.diameter",
+    "gears": "vehicle.gears[1].speed",
+    "brakes": "vehicle.brakes.brake_power",
+    "bogie_tracks": "vehicle.bogie_tracks.width",
 }
 _TOKEN = re.compile(r"([A-Za-z_][A-Za-z0-9_]*)(?:\[([0-9]+|\*)\])?")
 _SOURCE = "replace"
@@ -104,15 +126,15 @@ def _section(path: str, tokens: list[tuple[str, str | None]]) -> tuple[Section, 
             raise _fail(path, f"'{name}' is not a list (only segment[n] and vehicle.gears[n])")
     if len(tokens) == 1:
         return "", None, head
-    if head == "vehicle" and names[1] == "tires" and len(tokens) == 3:
-        return "tires", None, names[2]
+    if head == "vehicle" and names[1] in _VEHICLE_SUBTABLES and len(tokens) == 3:
+        return names[1], None, names[2]  # type: ignore[return-value]
     if head == "vehicle" and names[1] == "gears" and len(tokens) == 3:
         return "gears", _index(path, "gear", tokens[1][1]), names[2]
-    if head in ("vehicle", "operation") and len(tokens) == 2:
+    if head in _TOP_TABLES and len(tokens) == 2:
         return head, None, names[1]  # type: ignore[return-value]
     if head == "segment" and len(tokens) == 2:
         return "segment", _index(path, "segment", raw_index), names[1]
-    tops = ["title", "units", "vehicle", "operation", "segment"]
+    tops = ["title", "units", "vehicle", "operation", "segment", "model", "max_load"]
     if head not in tops:
         raise _fail(
             path, f"unknown field '{head}'{close_match(head, tops)} (allowed: {', '.join(tops)})"
@@ -131,11 +153,11 @@ def parse_path(path: str, scenario: Scenario | None = None) -> FieldPath:
     if field not in allowed:
         if scenario is not None and section == "vehicle":  # hint with this kind's fields
             kind_fields = VEHICLE_MODELS[scenario.vehicle.kind].model_fields
-            allowed = sorted(set(kind_fields) - {"tires", "gears"})
-        if section == "" and field in ("vehicle", "operation", "segment"):
-            raise _fail(path, "is a table; name one of its fields (e.g. operation.turn_weight)")
-        if section == "vehicle" and field in ("tires", "gears"):
-            raise _fail(path, "is a table; name one of its fields (e.g. vehicle.tires.diameter)")
+            allowed = sorted(set(kind_fields) - set(VEHICLE_TABLES))
+        if section == "" and field in (*_TOP_TABLES, "segment"):
+            raise _fail(path, f"is a table; name one of its fields (e.g. {_EXAMPLE[field]})")
+        if section == "vehicle" and field in VEHICLE_TABLES:
+            raise _fail(path, f"is a table; name one of its fields (e.g. {_EXAMPLE[field]})")
         raise _fail(
             path,
             f"unknown field '{field}'{close_match(field, allowed)} (allowed: {', '.join(allowed)})",
@@ -157,6 +179,12 @@ def field_model(fp: FieldPath, sc: Scenario) -> type[BaseModel]:
         return model
     if fp.section == "tires" and not isinstance(sc.vehicle, WheeledVehicle):
         raise _fail(fp.path, f"a {kind} has no tires")
+    if fp.section == "brakes" and not isinstance(sc.vehicle, WheeledVehicle):
+        raise _fail(fp.path, f"a {kind} takes no brakes table (braking is for wheeled machines)")
+    if fp.section == "bogie_tracks" and kind not in BOGIE_KINDS:
+        raise _fail(
+            fp.path, f"a {kind} has no bogie (bogie tracks are for a {' or '.join(BOGIE_KINDS)})"
+        )
     if fp.section == "gears" and not isinstance(sc.vehicle, TrackedSkidder):
         raise _fail(fp.path, f"a {kind} has no gears (only a tracked_skidder has)")
     return SECTION_MODELS[fp.section]
@@ -168,10 +196,10 @@ def table_locations(fp: FieldPath, sc: Scenario) -> list[tuple[str | int, ...]]:
     if reason is not None:
         raise _fail(fp.path, f"cannot be replaced: {reason}")
     field_model(fp, sc)
-    if fp.section in ("", "operation", "vehicle"):
+    if fp.section == "" or fp.section in _TOP_TABLES:
         return [(fp.section,) if fp.section else ()]
-    if fp.section == "tires":
-        return [("vehicle", "tires")]
+    if fp.section in _VEHICLE_SUBTABLES:
+        return [("vehicle", fp.section)]
     prefix: tuple[str, ...] = ("vehicle", "gears") if fp.section == "gears" else ("segment",)
     count = len(sc.vehicle.gears) if isinstance(sc.vehicle, TrackedSkidder) else 0
     if fp.section == "segment":
@@ -241,7 +269,9 @@ def plain_value(value: Any, spec: FieldSpec) -> Any:
 def apply_changes(sc: Scenario, changes: Mapping[str, Any]) -> dict[str, Any]:
     """``sc``'s data (``model_dump(exclude_none=True)``) with ``changes`` set, in order.
 
-    A value None removes the field, so that its default applies.
+    A value None removes the field, so that its default applies. Setting a field of an
+    optional table the scenario lacks (``max_load.max_slip``, ``vehicle.brakes.braked``)
+    creates that table; removing one leaves the table, which may then be empty.
     """
     data = sc.model_dump(exclude_none=True)
     for path, value in changes.items():
@@ -253,9 +283,14 @@ def apply_changes(sc: Scenario, changes: Mapping[str, Any]) -> dict[str, Any]:
         for loc in table_locations(fp, sc):
             table: Any = data
             for part in loc:
+                if isinstance(part, str) and part not in table:
+                    if new is None:  # nothing to remove from a table that is not there
+                        break
+                    table[part] = {}
                 table = table[part]
-            if new is None:
-                table.pop(fp.field, None)
             else:
-                table[fp.field] = new
+                if new is None:
+                    table.pop(fp.field, None)
+                else:
+                    table[fp.field] = new
     return data

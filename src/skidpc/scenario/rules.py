@@ -92,3 +92,119 @@ def falling(values: Any) -> BoolArray:
     """Strictly falling along the last axis (gear drawbar pulls, lowest gear first)."""
     v = np.asarray(values, dtype=float)
     return np.asarray(np.all(v[..., 1:] < v[..., :-1], axis=-1))
+
+
+# --------------------------------------------------------------------------- Part C
+#: Defaults of the Part C fields (extensions.md); an absent field means these.
+DEFAULT_TRACTION = "ashmore"
+DEFAULT_LOG_MODEL = "whole_tree"
+DEFAULT_BRAKED = "all"
+DEFAULT_DEFLECTION_RATIO = 0.20  # C-1: delta/h of Wismer and Luth's tires
+DEFAULT_REACTION_TIME = 1.5  # C-2 [s]
+DEFAULT_HOLD_DISTANCE = 0.0  # C-4 [ft or m]: a choker at the end of the log
+DEFAULT_MAX_SLIP = 0.55  # C-3
+#: The largest max_slip (C-3), and the lowest slip each traction model reports: the slip
+#: search's first grid value rounded up (ashmore 0.09100001, the others 0.00100001; the
+#: tracked slip curves start at 0.002 too).
+HIGHEST_MAX_SLIP = 0.55
+LOWEST_MAX_SLIP = {"ashmore": 0.0911, "brixius": 0.002, "wismer_luth": 0.002}
+LOWEST_MAX_SLIP_TRACKED = 0.002
+#: The default centre of gravity of a rigid log: 0.4·l3·T8 from the held end (C-4).
+CG_FRACTION = 0.4
+
+
+def lowest_max_slip(traction: Any, *, tracked: bool) -> Any:
+    """The lowest ``max_load.max_slip`` allowed for the traction model (C-3).
+
+    ``traction`` is a model name (``None`` means ashmore) or an array of names.
+    """
+    if tracked:
+        return np.full(np.shape(traction), LOWEST_MAX_SLIP_TRACKED)[()]
+    name = np.asarray(DEFAULT_TRACTION if traction is None else traction)
+    return np.where(name == "ashmore", LOWEST_MAX_SLIP["ashmore"], LOWEST_MAX_SLIP["brixius"])[()]
+
+
+def max_slip_ok(max_slip: Any, traction: Any, *, tracked: bool) -> BoolArray:
+    """``lowest_max_slip ≤ max_slip ≤ 0.55`` (C-3)."""
+    low = lowest_max_slip(traction, tracked=tracked)
+    x = np.asarray(max_slip)
+    return np.asarray((x >= low) & (x <= HIGHEST_MAX_SLIP))
+
+
+def default_log_cg_distance(log_length: Any, butt_first: Any) -> Any:
+    """c = 0.4·l3·T8, T8 = 1 butt first and 1.5 top first (C-4), in log_length's unit."""
+    t8 = np.where(np.asarray(butt_first), 1.0, 1.5)
+    return (CG_FRACTION * np.asarray(log_length) * t8)[()]
+
+
+def rigid_log_rests(hold_height: Any, log_length: Any, hold_distance: Any) -> BoolArray:
+    """``H < l3 − g``: the far end of a rigid log reaches the ground (C-4) [ft].
+
+    H is the hold point's height ``hitch_height/12`` ft, l3 the log length and g the
+    hold distance; otherwise the log would hang free.
+    """
+    return np.asarray(np.asarray(hold_height) < np.asarray(log_length) - np.asarray(hold_distance))
+
+
+def rigid_log_cg_beyond_hold(cg_distance: Any, hold_distance: Any) -> BoolArray:
+    """``c > g``: the centre of gravity lies beyond the hold point (C-4); otherwise the
+    log would tip about the hold point."""
+    return np.asarray(np.asarray(cg_distance) > np.asarray(hold_distance))
+
+
+def rigid_log_cg_on_log(cg_distance: Any, log_length: Any) -> BoolArray:
+    """``c < l3``: the centre of gravity lies on the log (C-4)."""
+    return np.asarray(np.asarray(cg_distance) < np.asarray(log_length))
+
+
+def rigid_log_valid(hold_height: Any, log_length: Any, hold_distance: Any, cg_distance: Any) -> Any:
+    """All three C-4 rules of the rigid log, US units (H, l3, g, c in ft).
+
+    The analysis and the validation call this one function: with
+    ``H = hitch_height/12``, ``g = hold_distance`` (0 if absent) and ``c`` the given
+    log_cg_distance or :func:`default_log_cg_distance`.
+    """
+    return (
+        rigid_log_rests(hold_height, log_length, hold_distance)
+        & rigid_log_cg_beyond_hold(cg_distance, hold_distance)
+        & rigid_log_cg_on_log(cg_distance, log_length)
+    )
+
+
+def rigid_log_terms(
+    hitch_height: Any,
+    log_length: Any,
+    hold_distance: Any,
+    log_cg_distance: Any,
+    butt_first: Any,
+    units: UnitSystem,
+) -> tuple[Any, Any, Any, Any]:
+    """(H, l3, g, c) in ft from a scenario's values in ``units`` (None: the default).
+
+    H = hitch_height/12 ft, g = hold_distance or 0, c = log_cg_distance or 0.4·l3·T8.
+    """
+    with np.errstate(all="ignore"):  # a length that overflows once in feet: refused
+        H = input_to_us(hitch_height, "machine_length", units) / 12.0
+        l3 = input_to_us(log_length, "trail_length", units)
+        g = 0.0 if hold_distance is None else input_to_us(hold_distance, "trail_length", units)
+        if log_cg_distance is None:
+            c = default_log_cg_distance(l3, butt_first)
+        else:
+            c = input_to_us(log_cg_distance, "trail_length", units)
+    return H, l3, g, c
+
+
+def rigid_log_fits(
+    hitch_height: Any,
+    log_length: Any,
+    hold_distance: Any,
+    log_cg_distance: Any,
+    butt_first: Any,
+    units: UnitSystem,
+) -> BoolArray:
+    """:func:`rigid_log_valid` of a scenario's values in the file's ``units``."""
+    terms = rigid_log_terms(
+        hitch_height, log_length, hold_distance, log_cg_distance, butt_first, units
+    )
+    with np.errstate(all="ignore"):
+        return np.asarray(rigid_log_valid(*terms))

@@ -10,15 +10,24 @@ kind into the JSON Schema (``x-unit``) and the ``[US | SI]`` suffix of its descr
 
 from __future__ import annotations
 
-import math
 from collections.abc import Mapping
 from typing import Annotated, Any, Literal, Self
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
-from pydantic_core import PydanticUndefined
+from pydantic import BaseModel, Field, model_validator
 
-from ..units import INPUT_UNITS, UNIT_LABELS
+from ..units import INPUT_UNITS
 from . import rules
+from .base import (
+    UNIT_KEY,
+    NonNegative,
+    Percent,
+    Positive,
+    StrictModel,
+    _plain,
+    quantity,
+)
+from .base import unit_suffix as unit_suffix  # re-exported
+from .extensions import BogieTracks, Brakes, MaxLoad, ModelOptions
 from .rules import (
     DEFAULT_MAX_SPEED,
     DEFAULT_MIN_SPEED,
@@ -30,62 +39,6 @@ WHEELED_KINDS = ("rubber_tired_skidder", "forwarder", "clambunk_skidder")
 TRACKED_KINDS = ("tracked_skidder",)
 VEHICLE_KINDS = TRACKED_KINDS + WHEELED_KINDS
 BOGIE_KINDS = ("forwarder", "clambunk_skidder")
-
-Positive = Annotated[float, Field(gt=0)]
-NonNegative = Annotated[float, Field(ge=0)]
-Percent = Annotated[float, Field(gt=0, le=100)]
-
-#: The JSON Schema key that names a field's unit kind (a key of ``UNIT_LABELS``).
-UNIT_KEY = "x-unit"
-
-
-def unit_suffix(kind: str) -> str:
-    """``"[lb | kg]"`` for a kind whose unit changes with the system, else ``"[%]"``."""
-    us, si = UNIT_LABELS[kind]
-    return f"[{us}]" if us == si else f"[{us} | {si}]"
-
-
-def quantity(kind: str, description: str | None = None, default: Any = PydanticUndefined) -> Any:
-    """A ``Field`` of unit ``kind`` (a key of :data:`skidpc.units.UNIT_LABELS`).
-
-    The one place a field's unit is declared: the description gets the ``[US | SI]``
-    suffix, the JSON Schema the ``x-unit`` key, and :data:`FIELD_UNITS` the kind.
-    """
-    if kind not in UNIT_LABELS:
-        raise KeyError(f"unknown unit kind {kind!r}")
-    text = None if description is None else f"{description} {unit_suffix(kind)}"
-    return Field(default, description=text, json_schema_extra={UNIT_KEY: kind})
-
-
-class StrictModel(BaseModel):
-    """Base of every scenario table: no unknown fields, no NaN/inf, no silent coercion."""
-
-    model_config = ConfigDict(extra="forbid", strict=True, allow_inf_nan=False, frozen=True)
-
-    def model_copy(self, *, update: Mapping[str, Any] | None = None, deep: bool = False) -> Self:
-        """A copy; with ``update``, validated again (raises :class:`ScenarioError`).
-
-        pydantic's ``model_copy(update=...)`` skips validation; a scenario table must
-        never hold a value a file could not. For a whole scenario use
-        :meth:`Scenario.replace`, which takes paths such as ``segment[2].cone_index``.
-        """
-        if not update:
-            return super().model_copy(deep=deep)
-        from .validate import validate_table
-
-        data = {**self.model_dump(exclude_none=True), **_plain(update)}
-        return validate_table(type(self), data)
-
-
-def _plain(value: Any) -> Any:
-    """Models inside ``value`` as plain data (for re-validation)."""
-    if isinstance(value, BaseModel):
-        return value.model_dump(exclude_none=True)
-    if isinstance(value, Mapping):
-        return {k: _plain(v) for k, v in value.items()}
-    if isinstance(value, list | tuple):
-        return [_plain(v) for v in value]
-    return value
 
 
 # --------------------------------------------------------------------------- vehicle
@@ -125,6 +78,29 @@ class Tires(StrictModel):
     ply_rating: Positive = Field(description="ply rating [-]")
     front_inflation: Positive = quantity("pressure", "front tire inflation pressure")
     rear_inflation: Positive = quantity("pressure", "rear tire inflation pressure")
+    # Part C (extensions.md): C-0 published ratings, C-1 the deflection of the tire
+    front_rated_load: Positive | None = quantity(
+        "weight", "published rated load of one front tire (C-0); absent: the seed's formula", None
+    )
+    rear_rated_load: Positive | None = quantity(
+        "weight", "published rated load of one rear tire (C-0); absent: the seed's formula", None
+    )
+    deflection_ratio: Annotated[float, Field(gt=0, le=0.5)] | None = Field(
+        None,
+        description=(
+            "tire deflection over section height, delta/h, in (0, 0.5], for the brixius "
+            "traction model and the footprint of bogie tracks (C-1, C-5); absent: 0.20 [-]"
+        ),
+    )
+
+    @property
+    def effective_deflection_ratio(self) -> float:
+        """deflection_ratio with its default 0.20 (C-1)."""
+        return (
+            rules.DEFAULT_DEFLECTION_RATIO
+            if self.deflection_ratio is None
+            else self.deflection_ratio
+        )
 
     @model_validator(mode="after")
     def _rim_inside_tire(self) -> Tires:
@@ -140,6 +116,7 @@ class WheeledVehicle(VehicleCommon):
     wheelbase: Positive = quantity("machine_length", "front axle to rear axle or bogie centre")
     ballast_per_front_wheel: NonNegative = quantity("weight", "ballast per front wheel", 0.0)
     tires: Tires
+    brakes: Brakes | None = Field(None, description="braking analysis settings (C-2)")
 
 
 class RubberTiredSkidder(WheeledVehicle):
@@ -148,10 +125,12 @@ class RubberTiredSkidder(WheeledVehicle):
 
 class Forwarder(WheeledVehicle):
     kind: Literal["forwarder"]
+    bogie_tracks: BogieTracks | None = Field(None, description="tracks over the bogies (C-5)")
 
 
 class ClambunkSkidder(WheeledVehicle):
     kind: Literal["clambunk_skidder"]
+    bogie_tracks: BogieTracks | None = Field(None, description="tracks over the bogies (C-5)")
 
 
 class Gear(StrictModel):
@@ -210,7 +189,9 @@ VEHICLE_MODELS: dict[str, type[VehicleCommon]] = {
     "tracked_skidder": TrackedSkidder,
 }
 
-WHEELED_ONLY_FIELDS = frozenset({"wheelbase", "ballast_per_front_wheel", "tires"})
+WHEELED_ONLY_FIELDS = frozenset({"wheelbase", "ballast_per_front_wheel", "tires", "brakes"})
+#: Vehicle tables that only some kinds take (their own messages when refused).
+VEHICLE_TABLES = ("tires", "gears", "brakes", "bogie_tracks")
 TRACKED_ONLY_FIELDS = (
     frozenset(TrackedSkidder.model_fields) - frozenset(VehicleCommon.model_fields) - {"kind"}
 )
@@ -232,6 +213,27 @@ class Operation(StrictModel):
     operating_cost: NonNegative = quantity("cost", "machine and operator cost")
     weight_per_mbf: Positive = quantity("weight", "log weight of 1000 board feet")
     weight_per_ccf: Positive = quantity("weight", "log weight of 100 cubic feet")
+    # Part C (extensions.md): C-2 braking (wheeled machines), C-4 the rigid log
+    stopping_distance: Positive | None = quantity(
+        "trail_length",
+        "distance within which the machine must stop; enables the braking analysis "
+        "(C-2, wheeled machines)",
+        None,
+    )
+    reaction_time: NonNegative | None = quantity(
+        "seconds", "driver's reaction time before braking (C-2); absent: 1.5 s", None
+    )
+    hold_distance: NonNegative | None = quantity(
+        "trail_length",
+        "from the held end of the log to the hold point, rigid log model (C-4); absent: 0",
+        None,
+    )
+    log_cg_distance: Positive | None = quantity(
+        "trail_length",
+        "from the held end of the log to its centre of gravity, rigid log model (C-4); "
+        "absent: 0.4 x log_length, x 1.5 top first",
+        None,
+    )
 
     @property
     def effective_workpace(self) -> float:
@@ -240,6 +242,26 @@ class Operation(StrictModel):
     @property
     def effective_skid_resistance(self) -> float:
         return self.skid_resistance or DEFAULT_SKID_RESISTANCE
+
+    @property
+    def effective_reaction_time(self) -> float:
+        """reaction_time with its default 1.5 s (C-2)."""
+        return rules.DEFAULT_REACTION_TIME if self.reaction_time is None else self.reaction_time
+
+    @property
+    def effective_hold_distance(self) -> float:
+        """hold_distance with its default 0 (C-4), in the scenario's units."""
+        return rules.DEFAULT_HOLD_DISTANCE if self.hold_distance is None else self.hold_distance
+
+    @property
+    def effective_log_cg_distance(self) -> float | None:
+        """log_cg_distance, or its default 0.4·l3·T8 (C-4) in the scenario's units; None
+        without a log_length."""
+        if self.log_cg_distance is not None:
+            return self.log_cg_distance
+        if self.log_length is None:
+            return None
+        return float(rules.default_log_cg_distance(self.log_length, self.butt_first))
 
 
 class Segment(StrictModel):
@@ -260,6 +282,10 @@ class Scenario(StrictModel):
     vehicle: Vehicle
     operation: Operation
     segment: list[Segment] = Field(min_length=1)
+    model: ModelOptions | None = Field(None, description="the equations used (Part C)")
+    max_load: MaxLoad | None = Field(
+        None, description="the maximum-load search (C-3); present, even empty, turns it on"
+    )
 
     # ---- derived, unit-free facts
     @property
@@ -278,50 +304,61 @@ class Scenario(StrictModel):
 
     @property
     def uses_arch_model(self) -> bool:
-        """Dragged logs on the arch model: forwarder/clambunk always (A-8), else ``arch``."""
-        if self.suspension == "full":
+        """Dragged logs on the arch model: forwarder/clambunk always (A-8), else ``arch``;
+        never with the rigid log model (C-4)."""
+        if self.suspension == "full" or self.log_model_name == "rigid":
             return False
         return self.vehicle.kind in BOGIE_KINDS or self.operation.arch
+
+    @property
+    def uses_rigid_log_model(self) -> bool:
+        """Dragged logs on the rigid log model (C-4)."""
+        return self.suspension == "dragged" and self.log_model_name == "rigid"
 
     @property
     def wants_rut(self) -> bool:
         return all(s.max_rut_depth is not None for s in self.segment)
 
+    # ---- Part C (extensions.md)
+    @property
+    def traction_model(self) -> str:
+        """``model.traction``, ``"ashmore"`` when absent (and for a tracked machine)."""
+        return self.model.traction_model if self.model is not None else rules.DEFAULT_TRACTION
+
+    @property
+    def log_model_name(self) -> str:
+        """``model.log``: ``"whole_tree"`` (default) or ``"rigid"``."""
+        return self.model.log if self.model is not None else rules.DEFAULT_LOG_MODEL
+
+    @property
+    def braking_enabled(self) -> bool:
+        """The braking analysis runs (C-2): ``operation.stopping_distance`` is given."""
+        return not self.is_tracked and self.operation.stopping_distance is not None
+
+    @property
+    def brakes(self) -> Brakes | None:
+        """``vehicle.brakes`` with its defaults when absent; None for a tracked machine."""
+        if not isinstance(self.vehicle, WheeledVehicle):
+            return None
+        return self.vehicle.brakes if self.vehicle.brakes is not None else Brakes()
+
+    @property
+    def bogie_tracks(self) -> BogieTracks | None:
+        """``vehicle.bogie_tracks`` (C-5), None when absent or on another kind."""
+        return getattr(self.vehicle, "bogie_tracks", None)
+
+    @property
+    def wants_max_load(self) -> bool:
+        """The maximum-load search runs (C-3): the ``[max_load]`` table is present."""
+        return self.max_load is not None
+
     @model_validator(mode="after")
     def _cross_checks(self) -> Scenario:
-        op = self.operation
-        v = self.vehicle
-        if not rules.speeds_ordered(v.min_speed or 0.0, v.max_speed or 0.0, self.units):
-            low, high = rules.speed_limits(v.min_speed or 0.0, v.max_speed or 0.0, self.units)
-            raise ValueError(
-                f"vehicle: min_speed ({float(low):g}) must be below max_speed "
-                f"({float(high):g}) after the defaults (absent or 0 means the default)"
-            )
-        if self.suspension == "dragged" and op.log_length is None:
-            raise ValueError("operation.log_length is required when the logs are dragged")
-        if (
-            self.uses_arch_model
-            and op.log_length is not None
-            and not rules.arch_fits(
-                v.hitch_height, op.log_length, self.units, tracked=self.is_tracked
-            )
-        ):
-            offset, H, x = rules.arch_terms(
-                v.hitch_height, op.log_length, self.units, tracked=self.is_tracked
-            )
-            if not math.isfinite(x):
-                raise ValueError(
-                    f"operation.log_length ({op.log_length:g}) is too large: it overflows "
-                    "once converted to feet"
-                )
-            raise ValueError(
-                f"operation.log_length ({op.log_length:g}) is too short for the hitch height "
-                f"({v.hitch_height:g}): the arch log model needs |H| < x with "
-                f"H = hitch height - {offset} ft = {H:.3f} ft and x = 0.8·log length - 1 ft "
-                f"= {x:.3f} ft"
-            )
-        if isinstance(v, TrackedSkidder) and self.wants_rut and v.road_wheel_diameter is None:
-            raise ValueError("vehicle.road_wheel_diameter is required for the tracked rut depth")
+        from .checks import first_problem
+
+        problem = first_problem(self)
+        if problem is not None:
+            raise ValueError(problem)
         return self
 
     # ---- units
@@ -375,9 +412,13 @@ class Scenario(StrictModel):
 SECTION_MODELS: dict[str, type[StrictModel]] = {
     "": Scenario,
     "tires": Tires,
+    "brakes": Brakes,
+    "bogie_tracks": BogieTracks,
     "gears": Gear,
     "operation": Operation,
     "segment": Segment,
+    "model": ModelOptions,
+    "max_load": MaxLoad,
 }
 
 
@@ -388,10 +429,14 @@ def _unit_kinds() -> dict[tuple[str, str], str]:
         ("vehicle", VehicleCommon),
         ("vehicle", WheeledVehicle),
         ("tires", Tires),
+        ("brakes", Brakes),
+        ("bogie_tracks", BogieTracks),
         ("vehicle", TrackedSkidder),
         ("gears", Gear),
         ("operation", Operation),
         ("segment", Segment),
+        ("model", ModelOptions),
+        ("max_load", MaxLoad),
     ]
     for section, model in tables:
         for name, info in model.model_fields.items():

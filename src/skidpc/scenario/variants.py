@@ -16,12 +16,14 @@ from typing import Any, cast
 
 import numpy as np
 import numpy.typing as npt
+from pydantic_core import PydanticUndefined
 
 from ..units import UnitSystem, input_to_us
 from . import rules
 from .errors import ScenarioError
+from .extensions import WHEELED_MAX_LOAD_FIELDS, WHEELED_OPERATION_FIELDS
 from .paths import FieldPath, FieldSpec, field_model, field_spec, parse_path, table_locations
-from .schema import BOGIE_KINDS, Scenario, TrackedSkidder, WheeledVehicle
+from .schema import BOGIE_KINDS, SECTION_MODELS, Scenario, TrackedSkidder, WheeledVehicle
 
 BoolArray = npt.NDArray[np.bool_]
 Key = tuple[str, int | None, str]  # (section, 0-based index or None, field)
@@ -71,27 +73,48 @@ class _Variants:
         self.base = base
         self.values = values
 
+    def _table(self, section: str, index: int | None) -> Any:
+        """The base's table of ``section`` (None: an optional table it lacks)."""
+        b = self.base
+        if section == "gears":
+            assert isinstance(b.vehicle, TrackedSkidder) and index is not None
+            return b.vehicle.gears[index]
+        if section == "segment":
+            assert index is not None
+            return b.segment[index]
+        if section in ("tires", "brakes", "bogie_tracks"):
+            return getattr(b.vehicle, section, None)
+        if section == "":
+            return b
+        return getattr(b, section)  # vehicle, operation, model, max_load
+
     def get(self, section: str, index: int | None, field: str) -> Any:
+        """The field's values: the varied column, or the base's value (its default in an
+        optional table the base lacks; None for a required one)."""
         key = (section, index, field)
         if key in self.values:
             return self.values[key][2]
-        b = self.base
-        table: Any = {
-            "": b,
-            "vehicle": b.vehicle,
-            "operation": b.operation,
-            "tires": getattr(b.vehicle, "tires", None),
-        }.get(section)
-        if section == "gears":
-            assert isinstance(b.vehicle, TrackedSkidder) and index is not None
-            table = b.vehicle.gears[index]
-        elif section == "segment":
-            assert index is not None
-            table = b.segment[index]
+        table = self._table(section, index)
+        if table is None:
+            default = SECTION_MODELS[section].model_fields[field].default
+            return None if default is PydanticUndefined else default
         return getattr(table, field)
 
-    def varied(self, field: str) -> bool:
-        return any(k[2] == field for k in self.values)
+    def has_table(self, section: str) -> bool:
+        """The optional table is in every variant: the base has it or a column sets it."""
+        return self._table(section, None) is not None or any(k[0] == section for k in self.values)
+
+    def tables_complete(self) -> bool:
+        """Every optional table a column creates gets its required fields."""
+        for section in ("brakes", "bogie_tracks", "model", "max_load"):
+            if self._table(section, None) is None and self.has_table(section):
+                required = SECTION_MODELS[section].model_fields.items()
+                if any(f.is_required() and not self.varied(n) for n, f in required):
+                    return False
+        return True
+
+    def varied(self, field: str, section: str | None = None) -> bool:
+        return any(k[2] == field and section in (None, k[0]) for k in self.values)
 
     def in_us(self, base_us: Scenario) -> _Variants:
         """The same variants in US units (converted columns; ``base_us`` = base.to_us())."""
@@ -112,7 +135,7 @@ class _Variants:
         return np.asarray(ok)
 
     def rules_hold(self, units: UnitSystem) -> BoolArray:
-        ok = self._vehicle_rules(units)
+        ok = self._vehicle_rules(units) & self._extension_rules()
         kind = self.base.vehicle.kind
         suspension = self.get("operation", None, "suspension")
         if suspension is None:
@@ -122,14 +145,43 @@ class _Variants:
         if log_length is None:
             return ok & ~dragged
         arch = self.get("operation", None, "arch")
-        uses_arch = (np.asarray(suspension) != "full") & (kind in BOGIE_KINDS or np.asarray(arch))
+        rigid = dragged & (np.asarray(self.get("model", None, "log")) == "rigid")
+        uses_arch = dragged & (kind in BOGIE_KINDS or np.asarray(arch)) & ~rigid
+        hitch_height = self.get("vehicle", None, "hitch_height")
         fits = rules.arch_fits(
-            self.get("vehicle", None, "hitch_height"),
-            log_length,
-            units,
-            tracked=isinstance(self.base.vehicle, TrackedSkidder),
+            hitch_height, log_length, units, tracked=isinstance(self.base.vehicle, TrackedSkidder)
         )
-        return ok & (~uses_arch | fits)
+        rigid_fits = rules.rigid_log_fits(
+            hitch_height,
+            log_length,
+            self.get("operation", None, "hold_distance"),
+            self.get("operation", None, "log_cg_distance"),
+            self.get("operation", None, "butt_first"),
+            units,
+        )
+        return ok & (~uses_arch | fits) & (~rigid | rigid_fits)
+
+    def _extension_rules(self) -> BoolArray:
+        """The Part C rules but the rigid log's: tables, vehicle family, [max_load]."""
+        tracked = isinstance(self.base.vehicle, TrackedSkidder)
+        if not self.tables_complete():
+            return np.array(False)
+        traction = self.get("model", None, "traction")
+        wheeled_only = [("model", "traction")] + [
+            ("operation", f) for f in WHEELED_OPERATION_FIELDS
+        ]
+        if self.has_table("max_load"):
+            wheeled_only += [("max_load", f) for f in WHEELED_MAX_LOAD_FIELDS]
+        if tracked and any(self.get(s, None, f) is not None for s, f in wheeled_only):
+            return np.array(False)
+        if not self.has_table("max_load"):
+            return np.array(True)
+        ok = rules.max_slip_ok(self.get("max_load", None, "max_slip"), traction, tracked=tracked)
+        segments = range(len(self.base.segment))
+        wants_rut = all(self.get("segment", i, "max_rut_depth") is not None for i in segments)
+        if self.get("max_load", None, "required_trips") is not None and not wants_rut:
+            return np.array(False)
+        return ok
 
     def _vehicle_rules(self, units: UnitSystem) -> BoolArray:
         v = self.base.vehicle

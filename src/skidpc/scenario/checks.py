@@ -1,0 +1,173 @@
+"""The cross-field checks of a whole scenario, each worded as a line for the user.
+
+:meth:`Scenario._cross_checks <skidpc.scenario.schema.Scenario>` calls
+:func:`first_problem`; the rules themselves are the array functions of :mod:`.rules`,
+which :func:`skidpc.scenario.variants.invalid_variants` calls too. Lines read
+``path = value: what is allowed``.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import TYPE_CHECKING
+
+from ..units import input_from_us
+from . import rules
+from .extensions import WHEELED_MAX_LOAD_FIELDS, WHEELED_OPERATION_FIELDS
+
+if TYPE_CHECKING:
+    from .schema import Scenario
+
+
+def first_problem(sc: Scenario) -> str | None:
+    """The first cross-field rule ``sc`` breaks, as a line for the user; None if none."""
+    for check in (_speeds, _log_length, _arch, _rigid_log, _tracked_rut, _family, _max_load):
+        problem = check(sc)
+        if problem is not None:
+            return problem
+    return None
+
+
+def _speeds(sc: Scenario) -> str | None:
+    v = sc.vehicle
+    if rules.speeds_ordered(v.min_speed or 0.0, v.max_speed or 0.0, sc.units):
+        return None
+    low, high = rules.speed_limits(v.min_speed or 0.0, v.max_speed or 0.0, sc.units)
+    return (
+        f"vehicle: min_speed ({float(low):g}) must be below max_speed "
+        f"({float(high):g}) after the defaults (absent or 0 means the default)"
+    )
+
+
+def _log_length(sc: Scenario) -> str | None:
+    if sc.suspension == "dragged" and sc.operation.log_length is None:
+        return "operation.log_length is required when the logs are dragged"
+    return None
+
+
+def _arch(sc: Scenario) -> str | None:
+    op, v = sc.operation, sc.vehicle
+    if not sc.uses_arch_model or op.log_length is None:
+        return None
+    if rules.arch_fits(v.hitch_height, op.log_length, sc.units, tracked=sc.is_tracked):
+        return None
+    offset, H, x = rules.arch_terms(v.hitch_height, op.log_length, sc.units, tracked=sc.is_tracked)
+    if not math.isfinite(x):
+        return (
+            f"operation.log_length ({op.log_length:g}) is too large: it overflows "
+            "once converted to feet"
+        )
+    return (
+        f"operation.log_length ({op.log_length:g}) is too short for the hitch height "
+        f"({v.hitch_height:g}): the arch log model needs |H| < x with "
+        f"H = hitch height - {offset} ft = {H:.3f} ft and x = 0.8·log length - 1 ft "
+        f"= {x:.3f} ft"
+    )
+
+
+def _rigid_log(sc: Scenario) -> str | None:
+    """C-4: the rigid log rests on the ground beyond its hold point and its CG."""
+    op, v = sc.operation, sc.vehicle
+    if not sc.uses_rigid_log_model or op.log_length is None:
+        return None
+    terms = rigid_terms(sc)
+    H, l3, g, c = (float(t) for t in terms)
+    if not all(math.isfinite(t) for t in (H, l3, g, c)):
+        return (
+            f"operation.log_length = {op.log_length!r}: too large, it overflows once "
+            "converted to feet"
+        )
+    unit = "ft" if sc.units == "us" else "m"
+
+    def shown(feet: float) -> str:
+        return f"{float(input_from_us(feet, 'trail_length', sc.units)):.3f} {unit}"
+
+    given_c = "log_cg_distance" if op.log_cg_distance is not None else "the default 0.4·l3·T8"
+    if not rules.rigid_log_rests(H, l3, g):
+        return (
+            f"operation.log_length = {op.log_length!r}: with the rigid log model, "
+            f"log_length - hold_distance ({shown(l3 - g)}) must exceed the hold point's "
+            f"height H (hitch_height {v.hitch_height!r}, {shown(H)}); the log would hang "
+            'free: use suspension = "full"'
+        )
+    if not rules.rigid_log_cg_beyond_hold(c, g):
+        return (
+            f"operation.hold_distance = {op.effective_hold_distance!r}: with the rigid log "
+            f"model it must be less than the log's centre of gravity ({given_c}, "
+            f"{shown(c)}); the log would tip about the hold point"
+        )
+    if not rules.rigid_log_cg_on_log(c, l3):
+        return (
+            f"operation.log_cg_distance = {op.log_cg_distance!r}: must be less than "
+            f"log_length ({op.log_length!r}) with the rigid log model"
+        )
+    return None
+
+
+def rigid_terms(sc: Scenario) -> tuple[float, float, float, float]:
+    """(H, l3, g, c) of ``sc``'s rigid log in ft (C-4); needs a log_length."""
+    op = sc.operation
+    assert op.log_length is not None
+    return rules.rigid_log_terms(
+        sc.vehicle.hitch_height,
+        op.log_length,
+        op.hold_distance,
+        op.log_cg_distance,
+        op.butt_first,
+        sc.units,
+    )
+
+
+def _tracked_rut(sc: Scenario) -> str | None:
+    v = sc.vehicle
+    if sc.is_tracked and sc.wants_rut and getattr(v, "road_wheel_diameter", 0) is None:
+        return "vehicle.road_wheel_diameter is required for the tracked rut depth"
+    return None
+
+
+def _family(sc: Scenario) -> str | None:
+    """Part C fields a tracked machine does not take (C-1, C-2)."""
+    if not sc.is_tracked:
+        return None
+    if sc.model is not None and sc.model.traction is not None:
+        return (
+            f"model.traction = {sc.model.traction!r}: the traction models are for wheeled "
+            "machines; a tracked_skidder takes its traction from the crawler model "
+            "(remove model.traction)"
+        )
+    for name in WHEELED_OPERATION_FIELDS:
+        value = getattr(sc.operation, name)
+        if value is not None:
+            return (
+                f"operation.{name} = {value!r}: the braking analysis is for wheeled "
+                "machines; a tracked_skidder does not take it"
+            )
+    return None
+
+
+def _max_load(sc: Scenario) -> str | None:
+    """C-3: max_slip within the model's range, required_trips with rut limits."""
+    ml = sc.max_load
+    if ml is None:
+        return None
+    if not rules.max_slip_ok(ml.max_slip, sc.traction_model, tracked=sc.is_tracked):
+        low = float(rules.lowest_max_slip(sc.traction_model, tracked=sc.is_tracked))
+        model = "a tracked machine" if sc.is_tracked else f"the {sc.traction_model} traction model"
+        return (
+            f"max_load.max_slip = {ml.max_slip!r}: with {model} it must be in "
+            f"[{low:g}, {rules.HIGHEST_MAX_SLIP:g}] (the lowest slip the model reports)"
+        )
+    if ml.required_trips is not None and not sc.wants_rut:
+        return (
+            f"max_load.required_trips = {ml.required_trips!r}: needs max_rut_depth on "
+            "every segment (the rut analysis)"
+        )
+    if sc.is_tracked:
+        for name in WHEELED_MAX_LOAD_FIELDS:
+            value = getattr(ml, name)
+            if value is not None:
+                return (
+                    f"max_load.{name} = {value!r}: axle loads are for wheeled machines; a "
+                    "tracked_skidder does not take it"
+                )
+    return None

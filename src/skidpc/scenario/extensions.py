@@ -1,0 +1,114 @@
+"""The tables of the thesis's extensions (extensions.md, Part C): ``[model]``,
+``[vehicle.brakes]``, ``[vehicle.bogie_tracks]`` and ``[max_load]``.
+
+Every table is optional and every field opt-in: a scenario without them gives SkidPC
+2000's results. The Part C fields of ``[vehicle.tires]`` and ``[operation]`` are in
+:mod:`.schema` with the tables they belong to; the cross-field rules in :mod:`.rules`.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Literal
+
+from pydantic import Field
+
+from . import rules
+from .base import Positive, StrictModel, quantity
+
+TractionModel = Literal["ashmore", "brixius", "wismer_luth"]
+LogModel = Literal["whole_tree", "rigid"]
+BrakedAxles = Literal["all", "rear", "front"]
+
+TRACTION_MODELS: tuple[str, ...] = ("ashmore", "brixius", "wismer_luth")
+LOG_MODELS: tuple[str, ...] = ("whole_tree", "rigid")
+
+
+class ModelOptions(StrictModel):
+    """``[model]``: which published equations the analysis uses (C-1, C-4)."""
+
+    traction: TractionModel | None = Field(
+        None,
+        description=(
+            'traction equations of the tires (C-1): "ashmore" (SkidPC 2000), "brixius" or '
+            '"wismer_luth"; absent: "ashmore". Wheeled machines only'
+        ),
+    )
+    log: LogModel = Field(
+        "whole_tree",
+        description=(
+            'log model (C-4): "whole_tree" (the arch and no-arch models of SkidPC 2000) or '
+            '"rigid" (a rigid log held at one point, resting on the ground at its far end)'
+        ),
+    )
+
+    @property
+    def traction_model(self) -> str:
+        """The traction model's name, ``"ashmore"`` when none is given."""
+        return self.traction or rules.DEFAULT_TRACTION
+
+
+class Brakes(StrictModel):
+    """``[vehicle.brakes]`` (wheeled machines): the braking analysis (C-2) is enabled by
+    ``operation.stopping_distance``."""
+
+    braked: BrakedAxles = Field(
+        "all", description='braked axles: "all", "rear" or "front" (the others roll)'
+    )
+    adhesion: Annotated[float, Field(gt=0, le=1.2)] | None = Field(
+        None,
+        description=(
+            "braking adhesion coefficient of a braked tire, in (0, 1.2]; absent: the "
+            "soil's traction limit at full slip (mu0 of C-2) [-]"
+        ),
+    )
+    brake_power: Positive | None = quantity(
+        "power", "power the brakes and retarder absorb continuously (brake-capacity speed)", None
+    )
+
+
+class BogieTracks(StrictModel):
+    """``[vehicle.bogie_tracks]`` (forwarder, clambunk skidder): a track over each side's
+    bogie, which then acts as one wheel with the track's footprint (C-5)."""
+
+    width: Positive = quantity("machine_length", "track width")
+    contact_length: Positive = quantity(
+        "machine_length", "length of track on the ground under one bogie"
+    )
+
+
+class MaxLoad(StrictModel):
+    """``[max_load]``: the search for the largest turn weight (C-3); the table's presence,
+    even empty, turns it on."""
+
+    max_slip: Annotated[
+        float, Field(ge=rules.LOWEST_MAX_SLIP_TRACKED, le=rules.HIGHEST_MAX_SLIP)
+    ] = Field(
+        rules.DEFAULT_MAX_SLIP,
+        description=(
+            "largest acceptable slip, loaded and unloaded, a fraction up to 0.55 and at "
+            "least the lowest slip the model reports (0.0911 with ashmore, 0.002 with "
+            "brixius, wismer_luth and tracked machines) [-]"
+        ),
+    )
+    required_trips: Annotated[int, Field(ge=1, le=500)] | None = Field(
+        None,
+        description=(
+            "round trips each segment must carry before the rut limit, 1 to 500; needs "
+            "max_rut_depth on every segment"
+        ),
+    )
+    max_rear_front_ratio: Annotated[float, Field(gt=1)] | None = Field(
+        None, description="largest rear over front axle load, loaded, > 1; wheeled only [-]"
+    )
+    max_front_axle_load: Positive | None = quantity(
+        "weight", "largest front axle load; wheeled only", None
+    )
+    max_rear_axle_load: Positive | None = quantity(
+        "weight", "largest rear axle (or bogie) load; wheeled only", None
+    )
+
+
+#: Fields of ``[max_load]`` a tracked machine does not take.
+WHEELED_MAX_LOAD_FIELDS = ("max_rear_front_ratio", "max_front_axle_load", "max_rear_axle_load")
+#: Fields of ``[operation]`` a tracked machine does not take (the braking analysis, C-2).
+WHEELED_OPERATION_FIELDS = ("stopping_distance", "reaction_time")
