@@ -161,9 +161,7 @@ class SlipSearch(NamedTuple):
     failed: BoolArray
 
 
-def slip_search(
-    net_force: NetForce, n: int, start: float = SLIP_SEARCH["start"]
-) -> SlipSearch:
+def slip_search(net_force: NetForce, n: int, start: float = SLIP_SEARCH["start"]) -> SlipSearch:
     """SkidPC 2000's slip search, bounded and vectorised (model-notes §3.3, A-5, A-6).
 
     SkidPC steps the slip from 0.09000001 by 0.01 until the net force F(S) turns
