@@ -99,6 +99,18 @@ def test_rut_curve_in_si(client: TestClient) -> None:
     assert seg["passes"] == 52  # the same trips, whatever the units
 
 
+def test_rut_curve_of_a_run_that_stops_before_the_rut(client: TestClient) -> None:
+    raw = load_toml(CASES / "err_cable_load_exceeds_us.toml")
+    for s in raw["segment"]:
+        s["max_rut_depth"] = 4
+    r = client.post("/api/rut-curve", json=raw)
+    assert r.status_code == 200  # a physical failure is a result, not an HTTP error
+    body = r.json()
+    assert body["segments"] is None and body["rut_unit"] == "in"
+    assert body["result"]["ok"] is False
+    assert body["result"]["diagnostics"][0]["code"] == "load_exceeds_capacity"
+
+
 def test_rut_curve_needs_rut_limits(client: TestClient, scenario: dict[str, Any]) -> None:
     for s in scenario["segment"]:
         s.pop("max_rut_depth", None)
