@@ -85,9 +85,13 @@ class ArrayModel:
 
 def machine_model(sc: Scenario) -> MachineModel:
     """The machine model of a scenario's vehicle family (the one place that chooses)."""
-    from . import tracked, wheeled
+    if sc.is_tracked:
+        from .tracked import MODEL as TRACKED
 
-    return tracked.MODEL if sc.is_tracked else wheeled.MODEL
+        return TRACKED
+    from .wheeled import MODEL as WHEELED
+
+    return WHEELED
 
 
 def as_rows(obj: Any, count: int) -> Any:
