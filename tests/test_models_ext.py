@@ -21,6 +21,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 
+from skidpc.models import braking as br
 from skidpc.models import tires
 from skidpc.models import traction_models as tm
 
@@ -309,3 +310,213 @@ def test_brixius_forwarder_case_slip_and_immobile_segment():
     n2 = 60000 - n1
     slips = np.arange(0.00100001, 0.55, 0.001)
     assert np.all(_forwarder_net("brixius", 0.20, 35, n1, n2, slips, 0.0) <= 0)
+
+
+# ---------------------------------------------------------------------------------------
+# C-2 braking: hand values
+# ---------------------------------------------------------------------------------------
+
+
+def test_braking_hand_values_rear_brakes_with_load_transfer():
+    # Unloaded, level, N_f = 10000, N_r = 12000, W_m = 22000, Yc = 42, L = 120; rear braked
+    # with mu = 0.5, front rolling with MR(0) = 0.1.
+    e_f = float(br.braking_coefficient(False, 0.5, 0.1))
+    e_r = float(br.braking_coefficient(True, 0.5, 0.1))
+    assert (e_f, e_r) == (0.1, 0.5)
+    # F_hold = 12000*0.5 + 0 + 0 = 6000 (the unbraked front holds nothing)
+    f_hold = br.holding_force(10000, 12000, 0.5, 0.5, 0, 22000, 0.0, front_braked=False)
+    assert float(f_hold) == approx(6000.0)
+    # K = 22000*42/120 = 7700
+    K = br.load_transfer_factor(22000, 42, 120)
+    assert float(K) == approx(7700.0)
+    # F0 = 0.1*10000 + 0.5*12000 = 7000
+    F0 = br.braking_force(e_f, e_r, 10000, 12000, 0, 22000, 0.0)
+    assert float(F0) == approx(7000.0)
+    # denominator 22000 - (0.1 - 0.5)*7700 = 22000 + 3080 = 25080
+    assert float(br.braking_denominator(22000, e_f, e_r, K)) == approx(25080.0)
+    # a = 32.174*7000/25080 = 225218/25080 = 8.979984051
+    a = br.braking_deceleration(F0, 22000, e_f, e_r, K)
+    assert float(a) == approx(8.979984051, 1e-9)
+    # dN = 7700*a/g = 7700*7000/25080 = 2149.122807 < 12000: the rear stays down
+    assert float(br.braking_load_transfer(K, a)) == approx(2149.122807, 1e-9)
+    assert not bool(br.rear_axle_lifts(K, a, 12000))
+    assert not bool(br.brakes_cannot_hold(f_hold, a))
+
+
+def test_braking_hand_values_front_brakes_and_lift():
+    # Front braked mu = 0.5, rear rolling 0.1: denominator 22000 - 0.4*7700 = 18920,
+    # F0 = 5000 + 1200 = 6200, a = 32.174*6200/18920 = 199478.8/18920 = 10.543276956
+    a = br.braking_deceleration(6200, 22000, 0.5, 0.1, 7700)
+    assert float(a) == approx(10.543276956, 1e-9)
+    # With all axles equal the load transfer cancels: a = g*F0/W_d = 32.174*0.5 = 16.087
+    assert float(br.braking_deceleration(11000, 22000, 0.5, 0.5, 7700)) == approx(16.087)
+    # denominator 10000 - (0.8 - 0)*13000 = -400 <= 0: NaN, the rear axle lifts
+    a = br.braking_deceleration(8000, 10000, 0.8, 0.0, 13000)
+    assert np.isnan(a)
+    assert bool(br.rear_axle_lifts(13000, a, 5000))
+    # dN = K*a/g: 13000*16.087/32.174 = 6500 > 6000 lifts, > 7000 does not
+    assert br.rear_axle_lifts(13000, 16.087, [6000, 7000]).tolist() == [True, False]
+
+
+def test_holding_rule_and_stopping_speed():
+    # F_hold <= 0 -> cannot hold; F_hold > 0 with a <= 0 -> cannot hold (rule 1)
+    assert br.brakes_cannot_hold([0.0, 10.0, 10.0], [1.0, 0.0, 1.0]).tolist() == [
+        True,
+        True,
+        False,
+    ]
+    # a = 8, t_r = 1.5, d_s = 20: a t_r = 12, sqrt(144 + 320) = sqrt(464) = 21.540659;
+    # (21.540659 - 12)*60 = 572.43955 ft/min
+    assert float(br.stopping_speed(8, 1.5, 20)) == approx((math.sqrt(464) - 12) * 60)
+    assert float(br.stopping_speed(8, 1.5, 20)) == approx(572.43955, 1e-7)
+    # t_r = 0: sqrt(2 a d_s)*60 = sqrt(320)*60 = 1073.3126
+    assert float(br.stopping_speed(8, 0, 20)) == approx(math.sqrt(320) * 60)
+    assert np.isnan(br.stopping_speed([0.0, -1.0, np.nan], 1.5, 20)).all()
+
+
+def test_capacity_speed_hitch_force_and_free_rolling():
+    # 80*33000/9148.0099646688 = 2640000/9148.00996 = 288.58735 ft/min = 3.279401 mph
+    assert float(br.brake_capacity_speed(80, -9148.0099646688)) == approx(2640000 / 9148.0099646688)
+    assert br.brake_capacity_speed(80, [0.0, 12.0]).tolist() == [math.inf, math.inf]
+    assert float(br.brake_capacity_speed(np.inf, -100)) == math.inf
+    # P2 - TurnWt a/g = 365.2 - 8000*(16.087/32.174) = 365.2 - 4000 = -3634.8
+    assert float(br.braking_hitch_force(365.2, 8000, 16.087)) == approx(-3634.8)
+    # F_free = 0.15*10000 + 0.12*12000 + 365.2 + 22000*sin(atan(-0.2))
+    #        = 1500 + 1440 + 365.2 - 22000*0.196116135 = 3305.2 - 4314.554970 = -1009.354970
+    f = br.free_rolling_force(10000, 12000, 0.15, 0.12, 365.2, 22000, math.atan(-0.2))
+    assert float(f) == approx(-1009.354970, 1e-8)
+
+
+def test_governing_speed_limit_ties_and_cap():
+    S3 = 616.0  # 7 mph
+    V = np.array([616.0, 700.0, 400.0, 400.0, 400.0, 400.0, -5.0])
+    vs = np.array([900.0, 900.0, 400.0, 900.0, 300.0, 300.0, np.nan])
+    vc = np.array([np.inf, 616.0, np.inf, 400.0, 300.0, np.inf, np.inf])
+    got = [br.SPEED_LIMITS[k] for k in br.governing_speed_limit(V, S3, vs, vc)]
+    assert got == [
+        "power",  # V = S3 exactly: not capped, tie goes to power
+        "max_speed",  # 700 > S3 capped; v_cap = S3 ties, max_speed first
+        "power",  # V = v_stop: power first
+        "power",  # V = v_cap
+        "stopping_distance",  # v_stop = v_cap = 300: stopping_distance first
+        "stopping_distance",
+        "max_speed",  # V < 0 is capped to S3 (Part A); NaN v_stop is no limit
+    ]
+
+
+@given(
+    st.floats(-2000, 5000) | st.just(math.inf),
+    st.floats(10, 2000),
+    st.floats(0, 3000),
+    st.floats(1, 5000) | st.just(math.inf),
+)
+def test_braking_never_raises_a_speed(v_power, cap, v_stop, v_cap):
+    V = np.where((v_power < 0) | (v_power > cap), cap, v_power)  # Part A's cap
+    v = br.braked_speed(V, v_stop, v_cap)
+    assert v <= V
+    # the governing limit is the smallest candidate and its value is the braked speed
+    k = int(br.governing_speed_limit(v_power, cap, v_stop, v_cap))
+    value = [v_power, cap, v_stop, v_cap][k]
+    assert value == v
+    if k == 0:
+        assert 0 <= v_power <= cap
+
+
+@given(st.floats(0.01, 40), st.floats(0, 5), st.floats(0.1, 200))
+def test_stopping_speed_stops_within_the_distance(a, t_r, d_s):
+    # v t_r + v^2/(2a) = d_s with v in ft/s: reaction at constant speed, then braking.
+    v = float(br.stopping_speed(a, t_r, d_s)) / 60
+    assert v * t_r + v**2 / (2 * a) == pytest.approx(d_s, rel=1e-9, abs=1e-9)
+
+
+# ---------------------------------------------------------------------------------------
+# C-2 against the worked case brake_limits_skidder_us: every segment and direction
+# ---------------------------------------------------------------------------------------
+
+SKIDDER = {
+    "W": 22000.0,
+    "TurnWt": 8000.0,
+    "Yc": 42.0,
+    "Yp": 60.0,
+    "L": 120.0,
+    "b": 28.1,
+    "d": 64.0,
+    "WR": float(tires.rated_tire_load(20, 28.1, 26)),  # 10266 lb, both axles at 20 psi
+    "h1": 0.80 * 120,
+    "cap": 7 * MPH,
+    "t_r": 1.0,
+    "d_s": 15.0,
+    "brake_power": 50.0,
+}
+
+
+def _skidder_direction(seg: dict[str, Any], direction: str) -> dict[str, Any]:
+    """The case's loads with the Ashmore coefficients of each axle (two tires, N/2 each)."""
+    m = SKIDDER
+    T = math.atan(seg["slope"] / 100)
+    r = seg[direction]
+    loaded = direction == "loaded"
+    out: dict[str, Any] = {"r": r, "theta": T if loaded else -T}
+    out["P2"] = seg["log_tangential_force"] if loaded else 0.0
+    out["Wd"] = m["W"] + m["TurnWt"] if loaded else m["W"]
+    out["K"] = br.load_transfer_factor(
+        m["W"], m["Yc"], m["L"], m["TurnWt"] if loaded else 0.0, m["Yp"]
+    )
+    for axle, n in (("front", r["front_load"]), ("rear", r["rear_load"])):
+        c = tires.freitag_numeric(seg["cone_index"], m["b"], m["d"], n * 0.5)
+        out[axle] = n
+        out[f"mu_{axle}"] = tm.soil_traction_limit("ashmore", c)
+        out[f"mr_{axle}"] = tm.motion_resistance("ashmore", c, 0.0, n * 0.5 / m["WR"])
+    return out
+
+
+@needs_ext_cases
+@pytest.mark.parametrize("direction", ["loaded", "unloaded"])
+def test_brake_limits_case(direction):
+    m = SKIDDER
+    case = load_case("brake_limits_skidder_us")
+    for seg in case["segments"]:
+        x = _skidder_direction(seg, direction)
+        r = x["r"]
+        common = (x["P2"], m["W"], x["theta"])
+        F0 = br.braking_force(x["mu_front"], x["mu_rear"], x["front"], x["rear"], *common)
+        a = br.braking_deceleration(F0, x["Wd"], x["mu_front"], x["mu_rear"], x["K"])
+        assert float(a) == approx(r["braking_deceleration"], CASE_REL)
+        hold = br.holding_force(x["front"], x["rear"], x["mu_front"], x["mu_rear"], *common)
+        assert not bool(br.brakes_cannot_hold(hold, a))
+        assert not bool(br.rear_axle_lifts(x["K"], a, x["rear"]))
+        v_stop = br.stopping_speed(a, m["t_r"], m["d_s"])
+        assert float(v_stop) / MPH == approx(r["stopping_speed"], CASE_REL)
+        f_free = br.free_rolling_force(x["front"], x["rear"], x["mr_front"], x["mr_rear"], *common)
+        assert float(f_free) == approx(r["free_rolling_force"], CASE_REL)
+        v_cap = br.brake_capacity_speed(m["brake_power"], f_free)
+        if r["brake_capacity_speed"] is None:
+            assert float(v_cap) == math.inf
+        else:
+            assert float(v_cap) / MPH == approx(r["brake_capacity_speed"], CASE_REL)
+        # Part A's power speed at the slip found (Ashmore MR does not depend on slip)
+        resistance = x["front"] * x["mr_front"] + x["rear"] * x["mr_rear"] + x["P2"]
+        resistance = resistance + m["W"] * math.sin(x["theta"])
+        V_power = (1 - r["slip"]) * m["h1"] * 33000 / resistance
+        V = m["cap"] if V_power < 0 or V_power > m["cap"] else V_power
+        k = int(br.governing_speed_limit(V_power, m["cap"], v_stop, v_cap))
+        assert br.SPEED_LIMITS[k] == r["speed_limit"]
+        assert float(br.braked_speed(V, v_stop, v_cap)) / MPH == approx(r["speed"], CASE_REL)
+
+
+@needs_ext_cases
+def test_brake_limits_case_logs_overrun():
+    # logs_overrun on segments 3, 4, 5 with P2 - TurnWt a/g = -290, -1389, -1596 lb.
+    case = load_case("brake_limits_skidder_us")
+    hitch = []
+    for seg in case["segments"]:
+        r = seg["loaded"]
+        hitch.append(
+            float(
+                br.braking_hitch_force(
+                    seg["log_tangential_force"], SKIDDER["TurnWt"], r["braking_deceleration"]
+                )
+            )
+        )
+    assert [h < 0 for h in hitch] == [False, False, True, True, True]
+    assert [round(h) for h in hitch[2:]] == [-290, -1389, -1596]
