@@ -9,10 +9,20 @@ from typing import Any
 import numpy as np
 import pytest
 
-from skidpc.scenario import Scenario, ScenarioError, invalid_variants, load_scenario
+from skidpc.scenario import (
+    BOGIE_KINDS,
+    Scenario,
+    ScenarioError,
+    invalid_variants,
+    load_scenario,
+)
 from skidpc.scenario.paths import field_model, field_spec, parse_path
 
+from .conftest import CASES
+
 EXAMPLES = sorted((Path(__file__).parents[1] / "examples").glob("*.toml"))
+#: The Part C worked cases (brakes, bogie tracks, [max_load], the rigid log, [model]).
+EXT_CASES = sorted((CASES / "ext").glob("*.toml"))
 ROWS = 300
 
 WHEELED_PATHS = [
@@ -34,7 +44,25 @@ WHEELED_PATHS = [
     "segment[*].soil",
     "segment[2].max_rut_depth",
     "title",
+    # Part C
+    "vehicle.tires.front_rated_load",
+    "vehicle.tires.deflection_ratio",
+    "vehicle.brakes.braked",
+    "vehicle.brakes.adhesion",
+    "vehicle.brakes.brake_power",
+    "operation.stopping_distance",
+    "operation.reaction_time",
+    "operation.hold_distance",
+    "operation.log_cg_distance",
+    "operation.butt_first",
+    "model.traction",
+    "model.log",
+    "max_load.max_slip",
+    "max_load.required_trips",
+    "max_load.max_rear_front_ratio",
+    "max_load.max_front_axle_load",
 ]
+BOGIE_PATHS = ["vehicle.bogie_tracks.width", "vehicle.bogie_tracks.contact_length"]
 TRACKED_PATHS = [
     "vehicle.track_rollers",
     "vehicle.road_wheels",
@@ -52,7 +80,31 @@ TRACKED_PATHS = [
     "operation.suspension",
     "segment[*].cone_index",
     "segment[1].slash",
+    # Part C: the rigid log and [max_load] apply; traction, braking and axle limits are
+    # refused on a tracked machine
+    "model.log",
+    "model.traction",
+    "operation.hold_distance",
+    "operation.log_cg_distance",
+    "operation.stopping_distance",
+    "max_load.max_slip",
+    "max_load.required_trips",
+    "max_load.max_rear_axle_load",
 ]
+#: Typical values of optional fields a base may lack (their columns are drawn around it).
+TYPICAL = {
+    "deflection_ratio": 0.2,
+    "adhesion": 0.6,
+    "reaction_time": 1.5,
+    "hold_distance": 3.0,
+    "log_cg_distance": 12.0,
+    "max_slip": 0.2,
+    "required_trips": 20,
+    "max_rear_front_ratio": 2.5,
+    "width": 30.0,
+    "contact_length": 70.0,
+    "max_rut_depth": 6.0,
+}
 
 
 def _base_value(sc: Scenario, path: str) -> Any:
@@ -63,13 +115,20 @@ def _base_value(sc: Scenario, path: str) -> Any:
         "": [],
         "vehicle": ["vehicle"],
         "tires": ["vehicle", "tires"],
+        "brakes": ["vehicle", "brakes"],
+        "bogie_tracks": ["vehicle", "bogie_tracks"],
         "gears": ["vehicle", "gears", i],
         "operation": ["operation"],
         "segment": ["segment", i],
+        "model": ["model"],
+        "max_load": ["max_load"],
     }[fp.section]
     for part in where:
         data = data[part]
-    return data[fp.field]
+        if data is None:  # an optional table the base lacks
+            return None
+    value = data[fp.field]
+    return TYPICAL.get(fp.field) if value is None else value
 
 
 def _column(rng: np.random.Generator, sc: Scenario, path: str) -> np.ndarray:
@@ -85,11 +144,12 @@ def _column(rng: np.random.Generator, sc: Scenario, path: str) -> np.ndarray:
         return rng.choice(np.array(["a", "b", ""]), ROWS)
     if spec.type == "int":
         if rng.random() < 0.5:
-            return rng.integers(-2, 9, ROWS)
+            return rng.integers(-2, 9, ROWS) * (1 if base is None else max(1, int(base) // 4))
         return rng.choice(np.array([0.0, 1.0, 2.5, 6.0, -1.0, np.nan, 2.0**60]), ROWS)
     b = float(base) if base else 5.0
     if rng.random() < 0.15:  # whole numbers as an int column
-        return rng.integers(int(-0.3 * b) - 1, int(3 * b) + 2, ROWS)
+        low, high = sorted((int(-0.3 * b) - 1, int(3 * b) + 2))  # a negative base too
+        return rng.integers(low, high + 1, ROWS)
     x = b * rng.uniform(-0.3, 3.0, ROWS)
     x = np.where(rng.random(ROWS) < 0.3, np.round(x), x)  # exact ties of the cross rules
     bounds = [v for v in (spec.gt, spec.ge, spec.lt, spec.le) if v is not None]
@@ -107,10 +167,12 @@ def _reference(sc: Scenario, cols: dict[str, np.ndarray]) -> np.ndarray:
     return out
 
 
-@pytest.mark.parametrize("path", EXAMPLES, ids=lambda p: p.stem)
+@pytest.mark.parametrize("path", EXAMPLES + EXT_CASES, ids=lambda p: p.stem)
 def test_agrees_with_replace_row_by_row(path: Path) -> None:
     sc = load_scenario(path)
     paths = TRACKED_PATHS if sc.is_tracked else WHEELED_PATHS
+    if sc.kind in BOGIE_KINDS:
+        paths = paths + BOGIE_PATHS
     rng = np.random.default_rng(zlib.crc32(path.stem.encode()))
     seen = np.zeros(0, dtype=bool)
     for _ in range(6):

@@ -8,17 +8,24 @@ from typing import Any
 from pydantic import BaseModel
 
 from .scenario import (
+    BOGIE_KINDS,
     FIELD_QUANTITIES,
     FIELD_UNITS,
+    BogieTracks,
+    Brakes,
     ClambunkSkidder,
     Forwarder,
     Gear,
+    MaxLoad,
+    ModelOptions,
     Operation,
     RubberTiredSkidder,
     Segment,
     Tires,
     TrackedSkidder,
 )
+from .scenario.paths import field_spec
+from .scenario.schema import IMPLIED_DEFAULTS
 from .units import UnitSystem, input_from_us, label
 
 KIND_MODELS: dict[str, type[BaseModel]] = {
@@ -137,6 +144,22 @@ _SEGMENTS = [
 ]
 
 
+#: Example values (US units) of the Part C fields (extensions.md), written commented out.
+_EXT_TIRES = {"front_rated_load": 14000, "rear_rated_load": 14000, "deflection_ratio": 0.2}
+_BRAKES = {"braked": "all", "adhesion": 0.6, "brake_power": 50}
+_BOGIE_TRACKS = {"width": 30, "contact_length": 70}
+_EXT_OPERATION = {"stopping_distance": 15, "reaction_time": 1.5, "hold_distance": 0}
+_MODEL = {"traction": "ashmore", "log": "whole_tree"}
+_MAX_LOAD = {
+    "max_slip": 0.55,
+    "required_trips": 20,
+    "max_rear_front_ratio": 3.5,
+    "max_front_axle_load": 30000,
+    "max_rear_axle_load": 30000,
+}
+_TRACKED_NOT = {"traction", "stopping_distance", "reaction_time", *list(_MAX_LOAD)[2:]}
+
+
 def _value(v: Any) -> str:
     if isinstance(v, bool):
         return "true" if v else "false"
@@ -147,18 +170,43 @@ def _value(v: Any) -> str:
     return str(v)
 
 
+def _allowed(model: type[BaseModel], name: str) -> str:
+    """The values a field takes, from its metadata: ``"all" | "rear"``, ``(0, 0.5]``."""
+    spec = field_spec(model, name)
+    if spec.type == "literal":
+        return " | ".join(_value(c) for c in spec.choices)
+    low = "" if spec.gt is None and spec.ge is None else "(" if spec.gt is not None else "["
+    high = "" if spec.lt is None and spec.le is None else ")" if spec.lt is not None else "]"
+    lo = spec.gt if spec.gt is not None else spec.ge
+    hi = spec.lt if spec.lt is not None else spec.le
+    whole = ", whole number" if spec.type == "int" else ""
+    if low and high:
+        return f"{low}{lo:g}, {hi:g}{high}{whole}"
+    if low:
+        return f"{'>' if low == '(' else '≥'} {lo:g}{whole}"
+    if high:
+        return f"{'<' if high == ')' else '≤'} {hi:g}{whole}"
+    return ""
+
+
 def _doc(model: type[BaseModel], name: str, system: UnitSystem, section: str) -> str:
     info = model.model_fields[name]
     text = info.description or ""
     if "[" in text:  # "… [in | cm]" → the chosen system's unit
         text = text[: text.index("[")].rstrip()
+    if (section, name) in IMPLIED_DEFAULTS and "; absent:" in text:  # said as the default
+        text = text[: text.index("; absent:")]
     kind = FIELD_QUANTITIES.get((section, name))
     unit = f" [{label(kind, system)}]" if kind else ""
     required = info.is_required()
-    default = "" if required else f"; default {_value(info.default)}"
-    return f"{'required' if required else 'optional'}{default}{unit}" + (
-        f": {text}" if text else ""
-    )
+    default = IMPLIED_DEFAULTS.get((section, name), info.default)
+    parts = ["required" if required else "optional"]
+    if not required and default is not None:
+        parts.append(f"default {_value(default)}")
+    allowed = _allowed(model, name)
+    if allowed:
+        parts.append(f"allowed {allowed}")
+    return "; ".join(parts) + unit + (f": {text}" if text else "")
 
 
 def _lines(
@@ -215,11 +263,13 @@ def scenario_template(
         )
         vehicle = {k: v for k, v in preset.items() if k not in {"tires", "gears"}}
         lines += _lines(model, vehicle, "vehicle", system, {"kind", "preset"}, commented=True)
+        lines += _extension_vehicle(kind, system, preset=True)
     else:
         lines += _lines(model, ex["vehicle"], "vehicle", system, {"kind", "preset"})
         if not tracked:
             lines += ["", "[vehicle.tires]"]
             lines += _lines(Tires, ex["tires"], "tires", system)
+            lines += _extension_vehicle(kind, system, preset=False)
         else:
             for speed, pull in _GEARS:
                 lines += ["", "[[vehicle.gears]]                 # lowest gear first (1 to 6)"]
@@ -238,7 +288,52 @@ def scenario_template(
         operation.pop("arch")
     lines += ["", "[operation]"]
     lines += _lines(Operation, operation, "operation", system)
+    lines += _extension_operation(kind, float(operation["log_length"]), system)
     for seg in _SEGMENTS:
         lines += ["", "[[segment]]                       # from the loading point to the landing"]
         lines += _lines(Segment, seg, "segment", system)
+    lines += _extension_tables(kind, system)
     return "\n".join(lines) + "\n"
+
+
+def _header(table: str, note: str) -> str:
+    return f"# [{table}]".ljust(34) + f"# {note}"
+
+
+def _extension_vehicle(kind: str, system: UnitSystem, preset: bool) -> list[str]:
+    """The Part C tables of ``[vehicle]``, commented out (extensions.md)."""
+    if kind == "tracked_skidder":
+        return []
+    lines = ["", "# Part C (optional; uncomment to use): published tire ratings, tire deflection"]
+    if preset:
+        lines.append(_header("vehicle.tires", "merged into the catalogue machine's tires"))
+    lines += _lines(Tires, _EXT_TIRES, "tires", system, commented=True)
+    lines += ["", _header("vehicle.brakes", "optional: braking (C-2), on with stopping_distance")]
+    lines += _lines(Brakes, _BRAKES, "brakes", system, commented=True)
+    if kind in BOGIE_KINDS:
+        lines += ["", _header("vehicle.bogie_tracks", "optional: tracks over the bogies (C-5)")]
+        lines += _lines(BogieTracks, _BOGIE_TRACKS, "bogie_tracks", system, commented=True)
+    return lines
+
+
+def _extension_operation(kind: str, log_length: float, system: UnitSystem) -> list[str]:
+    """The Part C fields of ``[operation]``, commented out."""
+    values = {**_EXT_OPERATION, "log_cg_distance": round(0.4 * log_length, 4)}
+    if kind == "tracked_skidder":
+        values = {k: v for k, v in values.items() if k not in _TRACKED_NOT}
+    note = "# Part C (optional): the rigid log's hold point and centre of gravity (C-4)"
+    if kind != "tracked_skidder":
+        note = "# Part C (optional): braking (C-2, wheeled), the rigid log (C-4)"
+    return [note, *_lines(Operation, values, "operation", system, commented=True)]
+
+
+def _extension_tables(kind: str, system: UnitSystem) -> list[str]:
+    """``[model]`` and ``[max_load]``, commented out."""
+    tracked = kind == "tracked_skidder"
+    model = {k: v for k, v in _MODEL.items() if not (tracked and k in _TRACKED_NOT)}
+    max_load = {k: v for k, v in _MAX_LOAD.items() if not (tracked and k in _TRACKED_NOT)}
+    lines = ["", _header("model", "optional: the traction and log models (C-1, C-4)")]
+    lines += _lines(ModelOptions, model, "model", system, commented=True)
+    lines += ["", _header("max_load", "optional: present, even empty, asks for the maximum load")]
+    lines += _lines(MaxLoad, max_load, "max_load", system, commented=True)
+    return lines

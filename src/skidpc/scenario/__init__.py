@@ -4,6 +4,10 @@ A scenario is validated in the units it is written in, then converted once to th
 US units with :meth:`Scenario.to_us`. The modules, by job:
 
 * :mod:`.schema` — the pydantic models, their rules and each field's unit (declared once)
+* :mod:`.base` — the strict base model and :func:`quantity`, which declares a unit
+* :mod:`.extensions` — the Part C tables (``[model]``, ``[vehicle.brakes]``,
+  ``[vehicle.bogie_tracks]``, ``[max_load]``)
+* :mod:`.checks` — the cross-field checks of a whole scenario, worded for the user
 * :mod:`.rules` — the cross-field rules, for scalars and NumPy arrays alike
 * :mod:`.files` — reading TOML/JSON, catalogue presets
 * :mod:`.validate` — plain data → :class:`Scenario` (:func:`validate_scenario`)
@@ -17,6 +21,7 @@ from __future__ import annotations
 
 from .convert import _convert_tree, convert_tree, scenario_in_units, vehicle_from_us
 from .errors import ScenarioError, describe_error, format_path
+from .extensions import LOG_MODELS, TRACTION_MODELS, BogieTracks, Brakes, MaxLoad, ModelOptions
 from .files import apply_preset, load_scenario, parse_text, read_raw
 from .paths import FieldPath, parse_path
 from .rules import (
@@ -64,16 +69,22 @@ __all__ = [
     "DEFAULT_WORKPACE",
     "FIELD_QUANTITIES",
     "FIELD_UNITS",
+    "LOG_MODELS",
     "TRACKED_KINDS",
+    "TRACTION_MODELS",
     "TRACKED_ONLY_FIELDS",
     "VEHICLE_KINDS",
     "VEHICLE_MODELS",
     "WHEELED_KINDS",
     "WHEELED_ONLY_FIELDS",
+    "BogieTracks",
+    "Brakes",
     "ClambunkSkidder",
     "FieldPath",
     "Forwarder",
     "Gear",
+    "MaxLoad",
+    "ModelOptions",
     "NonNegative",
     "Operation",
     "Percent",

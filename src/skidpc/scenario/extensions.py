@@ -29,15 +29,15 @@ class ModelOptions(StrictModel):
     traction: TractionModel | None = Field(
         None,
         description=(
-            'traction equations of the tires (C-1): "ashmore" (SkidPC 2000), "brixius" or '
-            '"wismer_luth"; absent: "ashmore". Wheeled machines only'
+            "traction equations of the tires (C-1; wheeled machines only): Ashmore's of "
+            'SkidPC 2000, Brixius 1987 or Wismer and Luth 1974; absent: "ashmore"'
         ),
     )
     log: LogModel = Field(
         "whole_tree",
         description=(
-            'log model (C-4): "whole_tree" (the arch and no-arch models of SkidPC 2000) or '
-            '"rigid" (a rigid log held at one point, resting on the ground at its far end)'
+            "log model (C-4): whole_tree, the arch and no-arch models of SkidPC 2000; rigid, "
+            "a rigid log held at one point and resting on the ground at its far end"
         ),
     )
 
@@ -51,14 +51,12 @@ class Brakes(StrictModel):
     """``[vehicle.brakes]`` (wheeled machines): the braking analysis (C-2) is enabled by
     ``operation.stopping_distance``."""
 
-    braked: BrakedAxles = Field(
-        "all", description='braked axles: "all", "rear" or "front" (the others roll)'
-    )
+    braked: BrakedAxles = Field("all", description="the braked axles (the others roll)")
     adhesion: Annotated[float, Field(gt=0, le=1.2)] | None = Field(
         None,
         description=(
-            "braking adhesion coefficient of a braked tire, in (0, 1.2]; absent: the "
-            "soil's traction limit at full slip (mu0 of C-2) [-]"
+            "braking adhesion coefficient of a braked tire; absent: the soil's traction "
+            "limit at full slip (mu0 of C-2) [-]"
         ),
     )
     brake_power: Positive | None = quantity(
@@ -85,20 +83,20 @@ class MaxLoad(StrictModel):
     ] = Field(
         rules.DEFAULT_MAX_SLIP,
         description=(
-            "largest acceptable slip, loaded and unloaded, a fraction up to 0.55 and at "
-            "least the lowest slip the model reports (0.0911 with ashmore, 0.002 with "
-            "brixius, wismer_luth and tracked machines) [-]"
+            "largest acceptable slip, loaded and unloaded, a fraction; at least the lowest "
+            "slip the model reports: 0.0911 with ashmore, 0.002 with brixius, wismer_luth "
+            "and tracked machines [-]"
         ),
     )
     required_trips: Annotated[int, Field(ge=1, le=500)] | None = Field(
         None,
         description=(
-            "round trips each segment must carry before the rut limit, 1 to 500; needs "
+            "round trips each segment must carry before the rut limit; needs "
             "max_rut_depth on every segment"
         ),
     )
     max_rear_front_ratio: Annotated[float, Field(gt=1)] | None = Field(
-        None, description="largest rear over front axle load, loaded, > 1; wheeled only [-]"
+        None, description="largest rear over front axle load, loaded; wheeled only [-]"
     )
     max_front_axle_load: Positive | None = quantity(
         "weight", "largest front axle load; wheeled only", None

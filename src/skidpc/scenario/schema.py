@@ -88,8 +88,8 @@ class Tires(StrictModel):
     deflection_ratio: Annotated[float, Field(gt=0, le=0.5)] | None = Field(
         None,
         description=(
-            "tire deflection over section height, delta/h, in (0, 0.5], for the brixius "
-            "traction model and the footprint of bogie tracks (C-1, C-5); absent: 0.20 [-]"
+            "tire deflection over section height, delta/h, for the brixius traction model "
+            "and the footprint of bogie tracks (C-1, C-5); absent: 0.20 [-]"
         ),
     )
 
@@ -454,4 +454,15 @@ FIELD_QUANTITIES: dict[tuple[str, str], str] = _unit_kinds()
 #: → kind in :data:`skidpc.units.INPUT_UNITS` (for :func:`skidpc.units.input_to_us`).
 FIELD_UNITS: dict[tuple[str, str], str] = {
     key: kind for key, kind in FIELD_QUANTITIES.items() if kind in INPUT_UNITS
+}
+
+#: What an absent optional field means, where the schema's default is None so that a
+#: scenario without the field dumps as before (the properties ``effective_*`` and
+#: ``Scenario.traction_model`` apply these): (section, field) → value, the same in US and
+#: SI units. For templates and documentation.
+IMPLIED_DEFAULTS: dict[tuple[str, str], Any] = {
+    ("tires", "deflection_ratio"): rules.DEFAULT_DEFLECTION_RATIO,
+    ("operation", "reaction_time"): rules.DEFAULT_REACTION_TIME,
+    ("operation", "hold_distance"): rules.DEFAULT_HOLD_DISTANCE,
+    ("model", "traction"): rules.DEFAULT_TRACTION,
 }
