@@ -22,7 +22,8 @@ from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 
 from skidpc.models import braking as br
-from skidpc.models import tires
+from skidpc.models import logforces, tires, traction
+from skidpc.models import rigid_log as rl
 from skidpc.models import traction_models as tm
 
 from .conftest import CASES
@@ -520,3 +521,119 @@ def test_brake_limits_case_logs_overrun():
         )
     assert [h < 0 for h in hitch] == [False, False, True, True, True]
     assert [round(h) for h in hitch[2:]] == [-290, -1389, -1596]
+
+
+# ---------------------------------------------------------------------------------------
+# C-4 rigid log
+# ---------------------------------------------------------------------------------------
+
+
+def test_rigid_log_lever_rule_level_without_friction():
+    # Level, u = 0: q = W (c - g)/(l3 - g) = 3000*(4 - 1.5)/(10 - 1.5) = 7500/8.5 = 882.352941
+    f = rl.rigid_log_forces(3000, 10, 7, 0.0, 0.0, 1.5, 4)
+    assert float(f.normal) == approx(882.352941176, 1e-10)
+    assert float(f.vertical) == approx(3000 - 882.352941176, 1e-10)
+    assert float(f.tangential) == 0.0
+
+
+def test_rigid_log_herrick_form_at_the_end_of_the_log():
+    # g = 0 (choker at the end) is Herrick's rigid log held at its end:
+    #   q = c W cos(alpha + T)/(l3 cos alpha + u H), alpha = asin(H/l3).
+    # W = 8000, l3 = 40, H = 4, T = atan(-0.2), u = 0.6, c = 0.4*40 = 16:
+    #   alpha = asin(0.1) = 0.100167421, cos alpha = 0.994987437,
+    #   cos(alpha + T) = cos a cos T - sin a sin T = 0.994987437*0.980580676 + 0.1*0.196116135
+    #                  = 0.975665453 + 0.019611614 = 0.995277067,
+    #   q = 16*8000*0.995277067/(40*0.994987437 + 2.4) = 127395.4645/42.199497484 = 3018.88582
+    #   P1 = 8000*0.980580676 - q = 7844.645406 - 3018.885820 = 4825.759586
+    #   P2 = 8000*(-0.196116135) + 0.6*q = -1568.929081 + 1811.331492 = 242.402411
+    f = rl.rigid_log_forces(8000, 40, 4, math.atan(-0.2), 0.6, 0.0, 16)
+    assert float(f.normal) == approx(3018.88582, 1e-8)
+    assert float(f.vertical) == approx(4825.759586, 1e-8)
+    assert float(f.tangential) == approx(242.402411, 1e-8)
+
+
+def _olsen_gibbons_q(W, l3, H, T, u, l1, l2, C8):
+    """Part A §3.1's arch q, transcribed from model-notes (x = l3 - l1 - l2)."""
+    x = l3 - l1 - l2
+    q1 = (1 - (H / x) ** 2) ** 0.5
+    q2 = math.sin(T) * H * ((l3 - l2 - C8) / x - 1)
+    q3 = q1 * (C8 - l1) * math.cos(T)
+    q4 = u * H + l2 / 2 + x * q1
+    return W * (q3 + q2) / q4
+
+
+@given(
+    st.floats(10, 60),
+    st.floats(0, 0.3),
+    st.floats(0.1, 0.9),
+    st.floats(-0.6, 0.6),
+    st.floats(0, 1),
+    st.floats(0.05, 0.9),
+)
+def test_rigid_log_equals_the_arch_model_without_contact_length(l3, gf, cf, T, u, hf):
+    # C-4: with the hook offset g as l1, no contact length (l2 = 0) and C8 = c, Part A's
+    # Olsen-Gibbons arch q is the rigid log's q.
+    g = gf * l3
+    c = g + cf * (l3 - g)
+    H = hf * (l3 - g)
+    f = rl.rigid_log_forces(5000, l3, H, T, u, g, c)
+    assert float(f.normal) == pytest.approx(
+        _olsen_gibbons_q(5000, l3, H, T, u, g, 0.0, c), rel=1e-9, abs=1e-6
+    )
+
+
+@given(
+    st.floats(1, 20000),
+    st.floats(5, 60),
+    st.floats(0, 0.5),
+    st.floats(0.01, 0.99),
+    st.floats(0, 0.99),
+)
+def test_rigid_log_lever_rule_property(W, l3, gf, cf, hf):
+    g = gf * l3
+    c = g + cf * (l3 - g)
+    H = hf * (l3 - g)
+    assert bool(rl.rigid_log_valid(H, l3, g, c))
+    f = rl.rigid_log_forces(W, l3, H, 0.0, 0.0, g, c)
+    assert float(f.normal) == pytest.approx(W * (c - g) / (l3 - g), rel=1e-9)
+    assert float(f.normal + f.vertical) == pytest.approx(W, rel=1e-12)
+
+
+def test_rigid_log_validity_and_defaults():
+    # l3 - g = 10 - 1.5 = 8.5: H = 8.5 hangs free, c <= g tips, c >= l3 refused
+    got = rl.rigid_log_valid([7, 8.5, 7, 7, 7], 10, 1.5, [4, 4, 1.5, 10, 9.99])
+    assert got.tolist() == [True, False, False, False, True]
+    # c = 0.4*l3*T8: 0.4*10 = 4 butt first, 0.4*10*1.5 = 6 top first
+    assert rl.default_log_cg_distance(10, [True, False]).tolist() == [4.0, 6.0]
+    assert float(rl.hold_point_height(84)) == 7.0
+    # undefined geometry gives NaN, not a warning (pytest turns RuntimeWarnings into errors)
+    f = rl.rigid_log_forces(3000, 10, 9, 0.0, 0.5, 1.5, 4)
+    assert np.isnan(f.normal)
+
+
+@needs_ext_cases
+def test_rigid_log_case_forces_and_lift_off():
+    case = load_case("rigid_log_lifts_off_us")
+    # grapple 84 in up: H = 7 ft; l3 = 10, g = 1.5, c = 0.4*10 = 4, u = 0.55, TurnWt 3000
+    W, l3, g, u = 3000.0, 10.0, 1.5, 0.55
+    H = float(rl.hold_point_height(84))
+    c = float(rl.default_log_cg_distance(l3, True))
+    assert bool(rl.rigid_log_valid(H, l3, g, c))
+    for seg in case["segments"]:
+        T = math.atan(seg["slope"] / 100)
+        f = rl.rigid_log_forces(W, l3, H, T, u, g, c)
+        assert float(f.normal) == approx(seg["log_normal_force"], CASE_REL)
+        assert float(f.tangential) == approx(seg["log_tangential_force"], CASE_REL)
+        tension = logforces.winch_tension(f.vertical, f.tangential, W, T)
+        assert float(tension) == approx(seg["winch_tension"], CASE_REL)
+        # the axle loads of Part A §3.2 from these P1, P2 (Yp = 84 in, ballast 500/wheel)
+        loads = traction.loaded_axle_loads(
+            34000, 144, 58, 48, 30, 84, f.vertical, f.tangential, T, 500
+        )
+        assert float(loads.front) == approx(seg["loaded"]["front_load"], CASE_REL)
+        assert float(loads.rear) == approx(seg["loaded"]["rear_load"], CASE_REL)
+    # segment 3, +75 %: alpha = asin(7/8.5) = 0.967 rad, T = atan(0.75) = 0.6435 rad;
+    # alpha + T = 1.6105 > pi/2 = 1.5708, so cos(alpha + T) < 0 and q <= 0: log_lifts_off
+    assert case["diagnostics"][0]["code"] == "log_lifts_off"
+    assert math.asin(7 / 8.5) + math.atan(0.75) > math.pi / 2
+    assert float(rl.rigid_log_forces(W, l3, H, math.atan(0.75), u, g, c).normal) <= 0
