@@ -96,8 +96,12 @@ def machine_model(sc: Scenario) -> MachineModel:
 
 def as_rows(obj: Any, count: int) -> Any:
     """Every array of a model's result reshaped to ``(variants, count)`` (views)."""
+    if obj is None:
+        return None
     if is_dataclass(obj) and not isinstance(obj, type):
         return type(obj)(**{f.name: as_rows(getattr(obj, f.name), count) for f in fields(obj)})
+    if isinstance(obj, tuple):  # a NamedTuple of arrays
+        return type(obj)(*(as_rows(v, count) for v in obj))
     return np.reshape(obj, (-1, count))
 
 

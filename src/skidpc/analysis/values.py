@@ -83,9 +83,18 @@ class ScenarioValues:
 
     # ---- raw fields
     def _table(self, section: str) -> Any:
-        if section == "tires":
-            return getattr(self.scenario.vehicle, "tires")  # noqa: B009 - wheeled only
-        return getattr(self.scenario, section)
+        if section in ("tires", "brakes", "bogie_tracks"):  # vehicle tables (may be absent)
+            return getattr(self.scenario.vehicle, section, None)
+        return getattr(self.scenario, section, None)
+
+    def optional(self, section: str, name: str, default: Any = np.nan) -> Any:
+        """An optional field (extensions): its value, ``(V, 1)`` when swept, or ``default``
+        where the field or its whole table is absent."""
+        col = self.columns.get((section, name, None))
+        if col is not None:
+            return col[:, None]
+        value = getattr(self._table(section), name, None)
+        return default if value is None else value
 
     def scalar(self, section: str, name: str) -> Any:
         """A machine or operation field: a scalar, or ``(V, 1)`` when swept."""
@@ -139,9 +148,12 @@ class ScenarioValues:
         return _or_default(self.scalar("vehicle", "max_speed"), DEFAULT_MAX_SPEED)
 
     def log_model(self) -> Any:
-        """Code of the log model (index into ``LOG_MODELS``): fully suspended, the arch
-        model (forwarder and clambunk always, A-8; otherwise ``arch``) or ground skidding."""
+        """Code of the log model (index into ``LOG_MODELS``): fully suspended, the rigid
+        log (``model.log = "rigid"``, C-4), the arch model (forwarder and clambunk always,
+        A-8; otherwise ``arch``) or ground skidding."""
         full = self.scenario.suspension == "full"
+        if not full and self.scenario.log_model_name == "rigid":  # C-4, any machine
+            return LOG_MODELS.index("rigid")
         arch = np.logical_or(self.is_bogie, self.scalar("operation", "arch"))
         code = np.where(full, LOG_MODELS.index("full"), np.where(arch, 0, 1))
         return code if self.variants is not None else int(code)
@@ -161,6 +173,13 @@ class ScenarioValues:
             "distance": self.segment("distance"),
             "slope": self.segment("slope"),
             "cone_index": self.segment("cone_index"),
+        }
+
+    def log_extensions(self) -> dict[str, Any]:
+        """The rigid log's hold point and centre of gravity [ft] (C-4; NaN: the default)."""
+        return {
+            "hold_distance": self.optional("operation", "hold_distance", 0.0),
+            "log_cg_distance": self.optional("operation", "log_cg_distance"),
         }
 
     def operation(self, name: str) -> Any:

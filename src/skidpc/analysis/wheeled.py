@@ -13,10 +13,14 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
+from ..models import rut
+from ..models.braking import DEFAULT_REACTION_TIME, SPEED_LIMITS
 from ..models.logforces import LOG_MODELS
 from ..models.rut import wheel_pass_loads, wheel_rut_per_pass
-from ..results import Diagnostic, RunResult, WheeledDirection
+from ..models.traction_models import DEFAULT_DEFLECTION_RATIO
+from ..results import BrakedWheeledDirection, Diagnostic, RunResult, WheeledDirection
 from ..scenario import Scenario
+from .braking import BRAKED_CODES, Braking
 from .pipeline import ArrayModel
 from .values import ScenarioValues, require_us
 from .wheeled_checks import CHECKS
@@ -28,6 +32,26 @@ __all__ = ["CHECKS", "LOG_MODELS", "MODEL", "WheeledInputs", "WheeledSegments"]
 __all__ += ["analyze_wheeled", "inputs_from_scenario", "wheeled_segments"]
 __all__ += ["wheel_pass_loads", "wheeled_rut_per_pass", "wheeled_pass_ruts"]
 wheeled_rut_per_pass = wheel_rut_per_pass  # its home is skidpc.models.rut
+
+
+def _extensions(x: ScenarioValues) -> dict[str, Any]:
+    """The opt-in inputs of extensions.md (C-0, C-1, C-2, C-4, C-5); their defaults (NaN:
+    not given) leave SkidPC 2000's model unchanged."""
+    braked = x.optional("brakes", "braked", "all")
+    return {
+        "traction": x.scenario.traction_model,
+        "front_rated_load": x.optional("tires", "front_rated_load"),
+        "rear_rated_load": x.optional("tires", "rear_rated_load"),
+        "deflection_ratio": x.optional("tires", "deflection_ratio", DEFAULT_DEFLECTION_RATIO),
+        "track_width": x.optional("bogie_tracks", "width"),
+        "track_contact_length": x.optional("bogie_tracks", "contact_length"),
+        "stopping_distance": x.optional("operation", "stopping_distance"),
+        "reaction_time": x.optional("operation", "reaction_time", DEFAULT_REACTION_TIME),
+        "braked": BRAKED_CODES.index(braked) if isinstance(braked, str) else braked,
+        "adhesion": x.optional("brakes", "adhesion"),
+        "brake_power": x.optional("brakes", "brake_power"),
+        **x.log_extensions(),
+    }
 
 
 def inputs_from_scenario(sc: Scenario | ScenarioValues) -> WheeledInputs:
@@ -55,22 +79,45 @@ def inputs_from_scenario(sc: Scenario | ScenarioValues) -> WheeledInputs:
         min_speed=x.min_speed(),
         max_speed=x.max_speed(),
         **x.load_and_profile(),
+        **_extensions(x),
     )
 
 
 def wheeled_pass_ruts(sc: Scenario | ScenarioValues, r: WheeledSegments) -> FloatArray:
     """Rut of each wheel pass of a round trip for every segment [in], shape (..., S, passes)
-    (:func:`skidpc.models.rut.wheel_pass_loads` and :func:`~skidpc.models.rut.wheel_rut_per_pass`)."""
+    (:func:`skidpc.models.rut.wheel_pass_loads` and :func:`~skidpc.models.rut.wheel_rut_per_pass`;
+    with bogie tracks, C-5, one rear pass per side and direction on the track's footprint)."""
     x = sc if isinstance(sc, ScenarioValues) else ScenarioValues(require_us(sc))
-    loads = wheel_pass_loads(
-        r.front_load, r.rear_load, r.unloaded_front_load, r.unloaded_rear_load, x.is_bogie
+    width = np.asarray(x.scalar("tires", "width"), dtype=float)
+    diameter = np.asarray(x.scalar("tires", "diameter"), dtype=float)
+    cone, slash = x.segment("cone_index"), x.segment("slash")
+    if x.scenario.bogie_tracks is None:
+        loads = wheel_pass_loads(
+            r.front_load, r.rear_load, r.unloaded_front_load, r.unloaded_rear_load, x.is_bogie
+        )
+        return wheel_rut_per_pass(loads, width, diameter, cone, slash)
+    sf = rut.slash_factor(slash)
+    ngp = np.stack(
+        [
+            rut.wheel_ground_pressure(r.unloaded_front_load / 2, width, diameter, sf),
+            rut.wheel_ground_pressure(r.unloaded_rear_load * 0.5, r.rear_bd, 1.0, sf),
+            rut.wheel_ground_pressure(r.front_load / 2, width, diameter, sf),
+            rut.wheel_ground_pressure(r.rear_load * 0.5, r.rear_bd, 1.0, sf),
+        ],
+        axis=-1,
     )
-    return wheel_rut_per_pass(
-        loads,
-        np.asarray(x.scalar("tires", "width"), dtype=float),
-        np.asarray(x.scalar("tires", "diameter"), dtype=float),
-        x.segment("cone_index"),
-        x.segment("slash"),
+    return rut.rut_per_pass(np.asarray(cone)[..., None], ngp, diameter[..., None])
+
+
+def _braked_direction(base: WheeledDirection, b: Braking, v: int, j: int) -> BrakedWheeledDirection:
+    cap = float(b.capacity_speed[v, j])
+    return BrakedWheeledDirection(
+        **base.model_dump(),
+        speed_limit=SPEED_LIMITS[int(b.limit[v, j])],
+        braking_deceleration=float(b.deceleration[v, j]),
+        stopping_speed=float(b.stopping_speed[v, j]),
+        brake_capacity_speed=cap if np.isfinite(cap) else None,
+        free_rolling_force=float(b.free_rolling_force[v, j]),
     )
 
 
@@ -88,20 +135,33 @@ class WheeledModel(ArrayModel):
         self, r: WheeledSegments, v: int, j: int
     ) -> tuple[WheeledDirection, WheeledDirection]:
         def direction(
-            speed: FloatArray, slip: FloatArray, front: FloatArray, rear: FloatArray
+            speed: FloatArray,
+            slip: FloatArray,
+            front: FloatArray,
+            rear: FloatArray,
+            stress: FloatArray,
+            braking: Braking | None,
         ) -> WheeledDirection:
-            return WheeledDirection(
+            out = WheeledDirection(
                 speed=float(speed[v, j]),
                 slip=float(slip[v, j]),
                 front_load=float(front[v, j]),
                 rear_load=float(rear[v, j]),
                 contact_stress_front=float(r.contact_stress_front[v, j]),
-                contact_stress_rear=float(r.contact_stress_rear[v, j]),
+                contact_stress_rear=float(stress[v, j]),
             )
+            return out if braking is None else _braked_direction(out, braking, v, j)
 
-        loaded = direction(r.speed, r.slip, r.front_load, r.rear_load)
+        loaded = direction(
+            r.speed, r.slip, r.front_load, r.rear_load, r.contact_stress_rear, r.loaded_braking
+        )
         unloaded = direction(
-            r.unloaded_speed, r.unloaded_slip, r.unloaded_front_load, r.unloaded_rear_load
+            r.unloaded_speed,
+            r.unloaded_slip,
+            r.unloaded_front_load,
+            r.unloaded_rear_load,
+            r.unloaded_contact_stress_rear,
+            r.unloaded_braking,
         )
         return loaded, unloaded
 

@@ -17,22 +17,45 @@ def _capacity_excess(r: Any, v: int, j: int) -> dict[str, Measure | str | int]:
     return {"c4": Measure(float(r.capacity_excess[v, j]), None, ".2f", ".2f")}
 
 
-#: The checks in the order they run within a segment (model-notes §3.2–§3.5);
-#: ``WheeledSegments.failure`` is 1 + the index of the first failing one.
+_INSTABILITY_FRONT = "Instability - front tires on segment {j} ({direction})"
+_INSTABILITY_REAR = (
+    "Instability - rear tires on segment {j} ({direction}): the rear axle carries no load"
+)
+_WEAK = (
+    "The tires cannot develop net traction on segment {j} ({direction}): the soil is too "
+    "weak for this machine"
+)
+_WEAK_ADVICE = "wait for drier soil, or use wider tires or bogie tracks, or a lighter machine"
+_HOLD = (
+    "Brakes cannot hold the machine ({direction}) on segment {j}: the grade's pull exceeds "
+    "what the braked wheels can hold (reduce the load or the slope, or brake all axles)"
+)
+_HOLD_ADVICE = "reduce the load or the slope, or brake all axles"
+_LIFT = (
+    "Braking on segment {j} ({direction}) would lift the rear axle: brake all axles or "
+    "reduce the speed"
+)
+_LIFT_ADVICE = "brake all axles or reduce the speed"
+
+
+def _record(code: str, template: str, advice: str, direction: Any = None) -> Check:
+    return Check(code, template, advice, direction)
+
+
+#: The checks in the order they run within a segment (model-notes §3.2–§3.5, with the
+#: extensions' checks where C-1, C-2 and C-4 place them); ``WheeledSegments.failure`` is
+#: 1 + the index of the first failing one.
 CHECKS: tuple[Check, ...] = (
-    Check(
-        "instability_front_tires",
-        "Instability - front tires on segment {j} ({direction})",
-        _INSTABLE,
+    _record(
+        "log_lifts_off",
+        "The log's far end lifts off the ground on segment {j}: lower the hold point or use "
+        "a longer log model",
+        "lower the hold point (hitch_height) or model the load as whole trees",
         "loaded",
-    ),  # loaded N1 < 100
-    Check(
-        "instability_rear_tires",
-        "Instability - rear tires on segment {j} ({direction}): the rear axle carries no load",
-        _INSTABLE,
-        "loaded",
-    ),  # loaded N2 <= 0
-    Check(
+    ),  # C-4 q <= 0
+    _record("instability_front_tires", _INSTABILITY_FRONT, _INSTABLE, "loaded"),  # N1 < 100
+    _record("instability_rear_tires", _INSTABILITY_REAR, _INSTABLE, "loaded"),  # N2 <= 0
+    _record(
         "tire_load_exceeded",
         "Rated tire load exceeded on segment {j}: traction equations are not valid",
         "use larger tires or a higher inflation pressure, or reduce the load",
@@ -46,34 +69,30 @@ CHECKS: tuple[Check, ...] = (
         "loaded",
         _capacity_excess,
     ),
-    Check(
-        "instability_front_tires",
-        "Instability - front tires on segment {j} ({direction})",
-        _INSTABLE,
-        "unloaded",
-    ),  # unloaded N5 < 100
-    Check(
-        "instability_rear_tires",
-        "Instability - rear tires on segment {j} ({direction}): the rear axle carries no load",
-        _INSTABLE,
-        "unloaded",
-    ),  # unloaded N6 <= 0
-    Check(
+    _record("insufficient_traction", _WEAK, _WEAK_ADVICE, "loaded"),  # C-1
+    _record("instability_front_tires", _INSTABILITY_FRONT, _INSTABLE, "unloaded"),  # N5 < 100
+    _record("instability_rear_tires", _INSTABILITY_REAR, _INSTABLE, "unloaded"),  # N6 <= 0
+    _record(
         "adverse_slope_too_steep",
         "Adverse slope too steep to climb (unloaded) on segment {j}",
         "try to reduce slope angle",
         "unloaded",
     ),
-    Check(
+    _record("insufficient_traction", _WEAK, _WEAK_ADVICE, "unloaded"),  # C-1
+    _record(
         "insufficient_power_lowest_gear",
         "Lowest gear has insufficient power on segment {j}: the speed falls below min_speed",
         "reduce the load or the slope, or choose a more powerful machine",
     ),  # either direction
-    Check(
+    _record(
         "excessive_sinkage",
         "Excessive sinkage on segment {j}",
         "try using wider tires, lighten the load, or wait for the soil conditions to change "
         "(frozen soils)",
         "loaded",
     ),
+    _record("cannot_hold_on_grade", _HOLD, _HOLD_ADVICE, "loaded"),  # C-2 rule 1
+    _record("cannot_hold_on_grade", _LIFT, _LIFT_ADVICE, "loaded"),  # C-2 rear axle lifts
+    _record("cannot_hold_on_grade", _HOLD, _HOLD_ADVICE, "unloaded"),
+    _record("cannot_hold_on_grade", _LIFT, _LIFT_ADVICE, "unloaded"),
 )

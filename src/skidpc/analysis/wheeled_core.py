@@ -12,9 +12,11 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from ..models import logforces, production, tires, traction
+from ..models import logforces, production, tires, traction, traction_models
+from ..models.traction_models import DEFAULT_DEFLECTION_RATIO
+from . import braking
+from .braking import Braking
 from .values import LoadAndProfile
-from .wheeled_checks import CHECKS
 
 FloatArray = npt.NDArray[np.float64]
 ArrayLike = npt.ArrayLike
@@ -23,7 +25,11 @@ MPH = traction.FT_PER_MIN_PER_MPH
 
 @dataclass(frozen=True)
 class WheeledInputs(LoadAndProfile):
-    """Machine, load and segment inputs in US units; any field may be an array (broadcast)."""
+    """Machine, load and segment inputs in US units; any field may be an array (broadcast).
+
+    The fields with defaults are the opt-in extensions (extensions.md); their defaults
+    (NaN: not given) give SkidPC 2000's model exactly.
+    """
 
     bogie: ArrayLike  # True: forwarder/clambunk rear bogie of 4 tires
     weight: ArrayLike  # lb
@@ -43,6 +49,19 @@ class WheeledInputs(LoadAndProfile):
     rear_inflation: ArrayLike  # psi
     min_speed: ArrayLike  # mph
     max_speed: ArrayLike  # mph
+    traction: str = "ashmore"  # C-1, one model per evaluation (not broadcast)
+    front_rated_load: ArrayLike = np.nan  # C-0, lb per tire; NaN: the seed's formula
+    rear_rated_load: ArrayLike = np.nan
+    deflection_ratio: ArrayLike = DEFAULT_DEFLECTION_RATIO  # C-1 δ/h
+    track_width: ArrayLike = np.nan  # C-5 bogie tracks [in]; NaN: none
+    track_contact_length: ArrayLike = np.nan  # in
+    hold_distance: ArrayLike = 0.0  # C-4 rigid log g [ft]
+    log_cg_distance: ArrayLike = np.nan  # C-4 c [ft]; NaN: 0.4·l3·T8
+    stopping_distance: ArrayLike = np.nan  # C-2 [ft]; NaN: no braking analysis
+    reaction_time: ArrayLike = 1.5  # s
+    braked: ArrayLike = 0  # 0 all, 1 rear, 2 front axle braked
+    adhesion: ArrayLike = np.nan  # braking adhesion; NaN: the soil's limit μ0
+    brake_power: ArrayLike = np.nan  # hp; NaN: no brake-capacity limit
 
 
 @dataclass(frozen=True)
@@ -58,48 +77,107 @@ class WheeledSegments:
     unloaded_rear_load: FloatArray  # N6
     slip: FloatArray  # S
     unloaded_slip: FloatArray  # S1
-    speed: FloatArray  # mph
+    speed: FloatArray  # mph (with braking: the governing limit)
     unloaded_speed: FloatArray  # mph
     contact_stress_front: FloatArray  # psi
-    contact_stress_rear: FloatArray  # psi
+    contact_stress_rear: FloatArray  # psi (bogie tracks: the loaded track's mean pressure)
+    unloaded_contact_stress_rear: FloatArray  # psi
     travel_time: FloatArray  # min, out and back over the segment
     failure: npt.NDArray[np.intp]  # index into CHECKS + 1; 0 where the segment passes
     capacity_excess: FloatArray  # C4 [%] where the loaded slip search failed
     min_speed: FloatArray  # mph, the lowest usable speed (broadcast over the segments)
+    rear_bd: FloatArray  # in², the rear axle's b·d (bogie tracks: BD_track), for rut depth
+    loaded_braking: Braking | None  # C-2, None without a stopping distance
+    unloaded_braking: Braking | None
 
 
 @dataclass(frozen=True)
 class _Axles:
     """Traction terms of the front axle and the rear axle or bogie in one direction of
-    travel (model-notes §3.3, §3.4); loads NaN where the machine is unstable."""
+    travel (model-notes §3.3, §3.4; extensions.md C-1, C-5); loads NaN where unstable."""
 
+    method: str
     front: FloatArray  # N1 / N5 [lb]
     rear: FloatArray  # N2 / N6 [lb]
     front_numeric: FloatArray  # C2 / C5
     rear_numeric: FloatArray  # C3 / C6
     front_ratio: FloatArray  # load over rated load
     rear_ratio: FloatArray
-    front_resistance: FloatArray  # R5 / R7
-    rear_resistance: FloatArray  # R6 / R8
+    front_bd: tuple[FloatArray, FloatArray]  # (b, d) for Brixius's b/d [in]
+    rear_bd: tuple[FloatArray, FloatArray]
+    deflection_ratio: FloatArray
+
+    def _gt(self, C: FloatArray, S: Any, ratio: FloatArray, bd: tuple[Any, Any]) -> FloatArray:
+        if self.method == "ashmore":
+            return tires.gross_thrust_coefficient(C, S, ratio)
+        return traction_models.gross_traction(
+            self.method,
+            C,
+            S,
+            ratio,
+            deflection_ratio=self.deflection_ratio,
+            width=bd[0],
+            diameter=bd[1],
+        )
+
+    def _mr(self, C: FloatArray, S: Any, ratio: FloatArray, bd: tuple[Any, Any]) -> FloatArray:
+        if self.method == "ashmore":
+            return tires.motion_resistance_coefficient(C, ratio)
+        return traction_models.motion_resistance(
+            self.method,
+            C,
+            S,
+            ratio,
+            deflection_ratio=self.deflection_ratio,
+            width=bd[0],
+            diameter=bd[1],
+        )
+
+    def resistance(self, S: Any) -> tuple[FloatArray, FloatArray]:
+        """Motion resistance coefficients (front, rear) at slip S."""
+        return (
+            self._mr(self.front_numeric, S, self.front_ratio, self.front_bd),
+            self._mr(self.rear_numeric, S, self.rear_ratio, self.rear_bd),
+        )
 
     def pull(self, S: FloatArray) -> FloatArray:
         """Net traction ``PP`` of both axles at slip S [lb]."""
-        front = self.front * (
-            tires.gross_thrust_coefficient(self.front_numeric, S, self.front_ratio)
-            - self.front_resistance
-        )
+        Rf, Rr = self.resistance(S)
+        front = self.front * (self._gt(self.front_numeric, S, self.front_ratio, self.front_bd) - Rf)
         return front + self.rear * (
-            tires.gross_thrust_coefficient(self.rear_numeric, S, self.rear_ratio)
-            - self.rear_resistance
+            self._gt(self.rear_numeric, S, self.rear_ratio, self.rear_bd) - Rr
         )
 
-    def rolling_resistance(self) -> FloatArray:
-        """``N_front·R_front + N_rear·R_rear`` [lb]."""
-        return self.front * self.front_resistance + self.rear * self.rear_resistance
+    def rolling_resistance(self, S: Any) -> FloatArray:
+        """``N_front·R_front + N_rear·R_rear`` at slip S [lb]."""
+        Rf, Rr = self.resistance(S)
+        return self.front * Rf + self.rear * Rr
+
+
+def _rear_geometry(a: dict[str, FloatArray]) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """The rear axle's b·d of the Freitag numeric (per tire; the bogie pair's 2·b·d; with
+    bogie tracks BD_track, C-5) and its (b, d) for Brixius's b/d."""
+    B1, D1 = a["width"], a["diameter"]
+    tracks_on = ~np.isnan(a["track_width"])
+    bd_track = np.full_like(D1, np.nan)
+    if np.any(tracks_on):
+        from ..models import bogie_tracks
+
+        with np.errstate(invalid="ignore"):
+            lc = bogie_tracks.tire_contact_length(D1, a["deflection_ratio"], a["rim_diameter"])
+            bd_track = bogie_tracks.track_bd(a["track_width"], a["track_contact_length"], D1, lc)
+    bd = np.where(tracks_on, bd_track, np.where(a["bogie"] != 0, 2 * B1 * D1, B1 * D1))
+    b = np.where(tracks_on, a["track_width"], B1)
+    d = np.where(tracks_on, bd_track / np.where(tracks_on, a["track_width"], 1.0), D1)
+    return bd, b, d
 
 
 def _axles(
-    front: FloatArray, rear: FloatArray, a: dict[str, FloatArray], rated: tuple[Any, Any]
+    front: FloatArray,
+    rear: FloatArray,
+    a: dict[str, FloatArray],
+    rated: tuple[Any, Any],
+    method: str,
 ) -> tuple[_Axles, npt.NDArray[np.bool_], npt.NDArray[np.bool_]]:
     """The axles' traction terms and the two instability checks (N_front < 100,
     N_rear <= 0) of one direction; ``rated`` = (front tire, rear tire or bogie pair) [lb]."""
@@ -110,82 +188,131 @@ def _axles(
     Nf = np.where(fail_front | fail_rear, np.nan, front)  # guard the numerics below
     Nr = np.where(fail_front | fail_rear, np.nan, rear)
     Cf = tires.freitag_numeric(C1, B1, D1, Nf * 0.5)
-    Cr = np.where(bogie, C1 * 2 * B1 * D1 / (Nr * 0.5), C1 * B1 * D1 / (Nr * 0.5))
+    tracks_on = ~np.isnan(a["track_width"])
+    seed_rear = np.where(bogie, C1 * 2 * B1 * D1 / (Nr * 0.5), C1 * B1 * D1 / (Nr * 0.5))
+    bd, b, d = _rear_geometry(a)
+    Cr = np.where(tracks_on, C1 * bd / (Nr * 0.5), seed_rear)
     lf = Nf * 0.5 / rated[0]
     lr = Nr * 0.5 / rated[1]
-    Rf = tires.motion_resistance_coefficient(Cf, lf)
-    Rr = tires.motion_resistance_coefficient(Cr, lr)
-    return _Axles(Nf, Nr, Cf, Cr, lf, lr, Rf, Rr), fail_front, fail_rear
+    axles = _Axles(method, Nf, Nr, Cf, Cr, lf, lr, (B1, D1), (b, d), a["deflection_ratio"])
+    return axles, fail_front, fail_rear
 
 
 def _flat(x: WheeledInputs) -> tuple[dict[str, FloatArray], tuple[int, ...]]:
-    """Every input broadcast against the others and flattened, with the common shape."""
-    arrays = np.broadcast_arrays(
-        *(np.asarray(getattr(x, f), dtype=float) for f in WheeledInputs.__dataclass_fields__)
-    )
-    a = dict(zip(WheeledInputs.__dataclass_fields__, (np.ravel(v) for v in arrays), strict=True))
+    """Every array input broadcast against the others and flattened, with the common shape."""
+    names = [f for f in WheeledInputs.__dataclass_fields__ if f != "traction"]
+    arrays = np.broadcast_arrays(*(np.asarray(getattr(x, f), dtype=float) for f in names))
+    a = dict(zip(names, (np.ravel(v) for v in arrays), strict=True))
     return a, arrays[0].shape
 
 
-def wheeled_segments(x: WheeledInputs) -> WheeledSegments:
-    """Mobility of wheeled machines over segments, all as arrays (model-notes Part A §2–§3.5)."""
-    a, shape = _flat(x)
-    bogie = a["bogie"] != 0
-    W, L, Xc, Yc, Yp = a["weight"], a["wheelbase"], a["cg_x"], a["cg_height"], a["hitch_height"]
-    B, Wt = a["ballast_per_front_wheel"], a["turn_weight"]
-    T = logforces.slope_angle(a["slope"])
-    h1 = a["driveline_efficiency"] / 100.0 * a["engine_power"]
+def _rated_loads(a: dict[str, FloatArray]) -> tuple[FloatArray, FloatArray]:
+    """WR1, WR2 per tire: the published ratings where given (C-0), else the seed's formula."""
     WR1 = tires.rated_tire_load(a["front_inflation"], a["width"], a["rim_diameter"])
     WR2 = tires.rated_tire_load(a["rear_inflation"], a["width"], a["rim_diameter"])
+    front, rear = a["front_rated_load"], a["rear_rated_load"]
+    return np.where(np.isnan(front), WR1, front), np.where(np.isnan(rear), WR2, rear)
+
+
+def _log_forces(a: dict[str, FloatArray], T: FloatArray) -> tuple[FloatArray, ...]:
+    """q, P1, P2, the winch tension and the lift-off mask (C-4) of the loaded direction."""
+    model, Wt, Yp = a["log_model"], a["turn_weight"], a["hitch_height"]
+    _require_arch_geometry(model, Wt, Yp, a["log_length"])
+    q, P1, P2 = logforces.log_forces(
+        model,
+        Wt,
+        a["log_length"],
+        Yp,
+        T,
+        a["skid_resistance"],
+        a["butt_first"] != 0,
+        hold_distance=a["hold_distance"],
+        cg_distance=a["log_cg_distance"],
+    )
+    maxtens = np.where(model == 2, np.nan, logforces.winch_tension(P1, P2, Wt, T))
+    lifts_off = (model == logforces.LOG_MODELS.index("rigid")) & (Wt != 0) & ~(q > 0)
+    return q, P1, P2, maxtens, lifts_off
+
+
+def wheeled_segments(x: WheeledInputs) -> WheeledSegments:
+    """Mobility of wheeled machines over segments, all as arrays (model-notes Part A §2–§3.5,
+    with the extensions of extensions.md C-0, C-1, C-2, C-4 and C-5 where their inputs are
+    given)."""
+    a, shape = _flat(x)
+    method = x.traction
+    bogie = a["bogie"] != 0
+    W, L, Xc, Yc, Yp = a["weight"], a["wheelbase"], a["cg_x"], a["cg_height"], a["hitch_height"]
+    B = a["ballast_per_front_wheel"]
+    T = logforces.slope_angle(a["slope"])
+    h1 = a["driveline_efficiency"] / 100.0 * a["engine_power"]
+    WR1, WR2 = _rated_loads(a)
     Xp = np.where(bogie, -a["hitch_x"], a["hitch_x"])
     rear_tires = np.where(bogie, 4.0, 2.0)  # tires sharing the rear load
     rated = (WR1, np.where(bogie, 2.0 * WR2, WR2))  # seed's "N2*0.5/(2*WR2)" per bogie tire
+    start = traction_models.SLIP_SEARCH_START[method]
+    new_model = method != "ashmore"
 
     # 3.1 log forces
-    model = a["log_model"]
-    _require_arch_geometry(model, Wt, Yp, a["log_length"])
-    q, P1, P2 = logforces.log_forces(
-        model, Wt, a["log_length"], Yp, T, a["skid_resistance"], a["butt_first"] != 0
-    )
-    maxtens = np.where(model == 2, np.nan, logforces.winch_tension(P1, P2, Wt, T))
+    q, P1, P2, maxtens, lifts_off = _log_forces(a, T)
 
     # 3.2 loaded axle loads and checks, 3.3 loaded traction
     N1, N2 = traction.loaded_axle_loads(W, L, Xc, Yc, Xp, Yp, P1, P2, T, B)
-    out, fail_front, fail_rear = _axles(N1, N2, a, rated)
+    out, fail_front, fail_rear = _axles(N1, N2, a, rated, method)
     fail_tire = (N1 / 2 > WR1) | (N2 / rear_tires > WR2)
     demand = traction.BREAKOUT_FACTOR * P2 + W * np.sin(T)
     n = N1.size
-    loaded = traction.slip_search(lambda S: out.pull(S) - demand, n)
-    PP_last = out.pull(np.full(n, traction.last_coarse_slip()))
+    loaded = traction.slip_search(lambda S: out.pull(S) - demand, n, start)
+    PP_last = out.pull(np.full(n, traction.last_coarse_slip(start)))
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         C4 = (demand - PP_last) / demand * 100.0
-    resistance = out.rolling_resistance() + P2 + (W + 2 * B) * np.sin(T)
+    resistance = out.rolling_resistance(loaded.slip) + P2 + (W + 2 * B) * np.sin(T)
     V2 = traction.travel_speed(a["workpace"], loaded.slip, h1, resistance)
+    weak_loaded = loaded.failed & new_model & (demand <= 0)  # C-1 insufficient_traction
 
     # 3.4 unloaded return trip
     N5, N6 = traction.unloaded_axle_loads(W, L, Xc, Yc, T, B)
-    back, fail_front_u, fail_rear_u = _axles(N5, N6, a, rated)
+    back, fail_front_u, fail_rear_u = _axles(N5, N6, a, rated, method)
     climb = W * np.sin(-T)
-    unloaded = traction.slip_search(lambda S1: back.pull(S1) - climb, n)
+    unloaded = traction.slip_search(lambda S1: back.pull(S1) - climb, n, start)
     V3 = traction.travel_speed(
-        a["workpace"], unloaded.slip, h1, back.rolling_resistance() + (W + 2 * B) * np.sin(-T)
+        a["workpace"],
+        unloaded.slip,
+        h1,
+        back.rolling_resistance(unloaded.slip) + (W + 2 * B) * np.sin(-T),
     )
+    weak_unloaded = unloaded.failed & new_model & (-T <= 0)
 
     # 3.5 speed limits, sinkage, contact stress
     V4 = a["min_speed"] * MPH
+    V2_power, V3_power = V2, V3
     V2 = traction.capped_speed(V2, a["max_speed"] * MPH)
     V3 = traction.capped_speed(V3, a["max_speed"] * MPH)
-    failures = [
+    failures: list[Any] = [
+        lifts_off,
         fail_front,
         fail_rear,
         fail_tire,
-        loaded.failed,
+        loaded.failed & ~weak_loaded,
+        weak_loaded,
         fail_front_u,
         fail_rear_u,
-        unloaded.failed,
+        unloaded.failed & ~weak_unloaded,
+        weak_unloaded,
         (V2 < V4) | (V3 < V4),
         tires.excessive_sinkage(a["diameter"], out.rear_numeric),
     ]
+    stress = tires.mean_contact_stress(a["rear_inflation"], a["ply_rating"])
+    tracks_on = ~np.isnan(a["track_width"])
+    footprint = a["track_width"] * a["track_contact_length"]
+    loaded_braking = unloaded_braking = None
+    if np.any(~np.isnan(a["stopping_distance"])):
+        loaded_braking, unloaded_braking, holds = braking.directions(
+            a, method, out, back, P2, T, (V2_power, V2, V3_power, V3)
+        )
+        failures += holds
+        braked = ~np.isnan(a["stopping_distance"])
+        V2 = np.where(braked, loaded_braking.speed * MPH, V2)
+        V3 = np.where(braked, unloaded_braking.speed * MPH, V3)
     result = WheeledSegments(
         log_normal_force=q,
         log_tangential_force=P2,
@@ -199,13 +326,28 @@ def wheeled_segments(x: WheeledInputs) -> WheeledSegments:
         speed=V2 / MPH,
         unloaded_speed=V3 / MPH,
         contact_stress_front=tires.mean_contact_stress(a["front_inflation"], a["ply_rating"]),
-        contact_stress_rear=tires.mean_contact_stress(a["rear_inflation"], a["ply_rating"]),
+        contact_stress_rear=np.where(tracks_on, N2 * 0.5 / footprint, stress),
+        unloaded_contact_stress_rear=np.where(tracks_on, N6 * 0.5 / footprint, stress),
         travel_time=production.segment_travel_time(a["distance"], V2, V3),
-        failure=np.select(failures, list(range(1, len(CHECKS) + 1)), 0),
+        failure=np.select(failures, list(range(1, len(failures) + 1)), 0),
         capacity_excess=C4,
         min_speed=a["min_speed"],
+        rear_bd=_rear_geometry(a)[0],
+        loaded_braking=loaded_braking,
+        unloaded_braking=unloaded_braking,
     )
-    return WheeledSegments(**{f: getattr(result, f).reshape(shape) for f in _SEGMENT_FIELDS})
+    return _reshaped(result, shape)
+
+
+def _reshaped(r: WheeledSegments, shape: tuple[int, ...]) -> WheeledSegments:
+    def reshape(value: Any) -> Any:
+        if value is None:
+            return None
+        if isinstance(value, braking.Braking):
+            return braking.Braking(*(np.reshape(v, shape) for v in value))
+        return np.reshape(value, shape)
+
+    return WheeledSegments(**{f: reshape(getattr(r, f)) for f in _SEGMENT_FIELDS})
 
 
 _SEGMENT_FIELDS = tuple(WheeledSegments.__dataclass_fields__)

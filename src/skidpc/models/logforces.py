@@ -189,8 +189,8 @@ def winch_tension(
     return np.hypot(breakout_force(tangential, turn_weight, slope_rad), P1)
 
 
-#: The log models of :func:`log_forces`, by code (0, 1, 2).
-LOG_MODELS = ("arch", "ground", "full")
+#: The log models of :func:`log_forces`, by code (0, 1, 2, 3).
+LOG_MODELS = ("arch", "ground", "full", "rigid")
 
 
 def arch_geometry_valid(
@@ -225,12 +225,16 @@ def log_forces(
     butt_first: ArrayLike = True,
     *,
     wheeled: bool = True,
+    hold_distance: ArrayLike = 0.0,
+    cg_distance: ArrayLike = np.nan,
 ) -> LogForces:
     """The log forces of the model each element names (``LOG_MODELS``), for every machine.
 
     log_model : 0 arch (:func:`arch_log_forces`), 1 ground skidding
-    (:func:`ground_skidding_log_forces`), 2 fully suspended (:func:`suspended_log_forces`);
-    an empty turn (``turn_weight == 0``) of a dragged load gives ``q = P1 = P2 = 0``
+    (:func:`ground_skidding_log_forces`), 2 fully suspended (:func:`suspended_log_forces`),
+    3 the rigid log held at a point ``hitch_height_in`` above the ground
+    (:func:`skidpc.models.rigid_log.rigid_log_forces`, extensions.md C-4; hold_distance g
+    and cg_distance c [ft], NaN c: the default 0.4·l3·T8); an empty turn (``turn_weight == 0``) of a dragged load gives ``q = P1 = P2 = 0``
     (model-notes B-32) whatever the geometry. Other arguments as those functions take
     them (turn_weight [lb], log_length [ft], hitch_height_in [in], slope_rad [rad]).
 
@@ -254,10 +258,28 @@ def log_forces(
         )
     ground = ground_skidding_log_forces(Wt, T)
     full = suspended_log_forces(Wt, T)
+    rigid = arch
+    if np.any(model == 3):
+        from .rigid_log import default_log_cg_distance, rigid_log_forces
+
+        c = np.asarray(cg_distance, dtype=float)
+        c = np.where(np.isnan(c), default_log_cg_distance(log_length, butt_first), c)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            rigid = rigid_log_forces(
+                Wt,
+                log_length,
+                np.asarray(hitch_height_in, dtype=float) / 12.0,
+                T,
+                skid_resistance,
+                hold_distance,
+                c,
+            )
     empty = Wt == 0
-    cases = [model == 2, empty, model == 0]
+    cases = [model == 2, empty, model == 3, model == 0]
     return LogForces(
-        np.select(cases, [np.nan, 0.0, arch.normal], ground.normal),
-        np.select(cases, [full.vertical, 0.0, arch.vertical], ground.vertical),
-        np.select(cases, [full.tangential, 0.0, arch.tangential], ground.tangential),
+        np.select(cases, [np.nan, 0.0, rigid.normal, arch.normal], ground.normal),
+        np.select(cases, [full.vertical, 0.0, rigid.vertical, arch.vertical], ground.vertical),
+        np.select(
+            cases, [full.tangential, 0.0, rigid.tangential, arch.tangential], ground.tangential
+        ),
     )
