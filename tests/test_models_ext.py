@@ -21,8 +21,9 @@ from hypothesis import given
 from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 
+from skidpc.models import bogie_tracks as bt
 from skidpc.models import braking as br
-from skidpc.models import logforces, tires, traction
+from skidpc.models import logforces, rut, tires, traction
 from skidpc.models import rigid_log as rl
 from skidpc.models import traction_models as tm
 
@@ -637,3 +638,177 @@ def test_rigid_log_case_forces_and_lift_off():
     assert case["diagnostics"][0]["code"] == "log_lifts_off"
     assert math.asin(7 / 8.5) + math.atan(0.75) > math.pi / 2
     assert float(rl.rigid_log_forces(W, l3, H, math.atan(0.75), u, g, c).normal) <= 0
+
+
+# ---------------------------------------------------------------------------------------
+# C-5 bogie tracks
+# ---------------------------------------------------------------------------------------
+
+
+def test_bogie_track_footprint_hand_values():
+    # h = (64 - 26)/2 = 19, delta = 0.2*19 = 3.8, l_c = 2 sqrt(64*3.8 - 3.8^2)
+    #   = 2 sqrt(243.2 - 14.44) = 2 sqrt(228.76) = 2*15.124814048 = 30.249628097
+    assert float(bt.section_height(64, 26)) == 19.0
+    lc = bt.tire_contact_length(64, 0.2, 26)
+    assert float(lc) == approx(30.249628097, 1e-10)
+    # BD_track = 30*70*64/30.249628097 = 134400/30.249628097 = 4443.029831
+    bd = bt.track_bd(30, 70, 64, lc)
+    assert float(bd) == approx(4443.029831, 1e-9)
+    # a 28.1 x 64 tire's b*d = 1798.4 in^2: the track counts for 2.47 times as much
+    assert float(bd) / (28.1 * 64) == approx(4443.029831 / 1798.4, 1e-9)
+    # d for Brixius = 4443.029831/30 = 148.100994; b/d = 30/148.100994 = 0.202565
+    assert float(bt.track_equivalent_diameter(bd, 30)) == approx(148.1009944, 1e-9)
+    # C3 = 60*4443.029831/(40000*0.5) = 266581.7899/20000 = 13.3290895
+    assert float(bt.track_freitag_numeric(60, bd, 20000)) == approx(13.3290895, 1e-8)
+    # mean pressure 20000/(30*70) = 9.5238095
+    assert float(bt.track_contact_stress(20000, 30, 70)) == approx(20000 / 2100)
+    # NGP = 20000/4443.029831*1.08 = 4.5014328*1.08 = 4.8615474
+    assert float(bt.track_ground_pressure(20000, bd, 1.08)) == approx(4.8615474, 1e-7)
+
+
+def test_bogie_track_raises_the_numeric_and_lowers_the_rut():
+    # C-5's check: 30 in wide, 75 in on the ground, 64 in tires (rim 26, delta/h 0.2).
+    # BD_track = 30*75*64/30.249628 = 4760.39 in^2 per side (load N2/2) against the bogie
+    # tire's 28.1*64 = 1798.4 in^2 (load N2/4): per unit load 4760.39/0.5 = 9520.8 > 1798.4/0.25
+    # = 7193.6, so C3 rises by 9520.8/7193.6 = 1.3235 and NGP falls by the same factor.
+    bd = bt.track_bd(30, 75, 64, bt.tire_contact_length(64, 0.2, 26))
+    n2 = 40000.0
+    c_track = bt.track_freitag_numeric(100, bd, n2 * 0.5)
+    c_tire = tires.freitag_numeric(100, 28.1, 64, n2 * 0.25)
+    assert float(c_track / c_tire) == approx(1.3235, 1e-4)
+    ngp_track = bt.track_ground_pressure(n2 * 0.5, bd, 1.08)
+    ngp_tire = rut.wheel_ground_pressure(n2 * 0.25, 28.1, 64, 1.08)
+    assert float(rut.rut_per_pass(100, ngp_track, 64)) < float(rut.rut_per_pass(100, ngp_tire, 64))
+
+
+CLAMBUNK = {
+    "W": 42000.0,
+    "TurnWt": 30000.0,
+    "Yc": 52.0,
+    "Yp": 90.0,
+    "L": 180.0,
+    "b": 28.1,
+    "d": 64.0,
+    "rim": 26.0,
+    "track_width": 30.0,
+    "track_length": 70.0,
+    "h1": 0.78 * 200,
+    "cap": 5 * MPH,
+    "t_r": 1.2,
+    "d_s": 40.0,
+    "brake_power": 80.0,
+}
+
+
+def _clambunk_axles(seg: dict[str, Any], r: dict[str, Any]):
+    """(load, numeric, width, diameter) of the front tire and of one side's track."""
+    m = CLAMBUNK
+    bd = bt.track_bd(
+        m["track_width"], m["track_length"], m["d"], bt.tire_contact_length(m["d"], 0.2, m["rim"])
+    )
+    ci = seg["cone_index"]
+    n1, n2 = r["front_load"], r["rear_load"]
+    front = (n1, tires.freitag_numeric(ci, m["b"], m["d"], n1 * 0.5), m["b"], m["d"])
+    d_track = bt.track_equivalent_diameter(bd, m["track_width"])
+    rear = (n2, bt.track_freitag_numeric(ci, bd, n2 * 0.5), m["track_width"], d_track)
+    return front, rear
+
+
+def _brixius(fn, axle, s):
+    n, c, b, d = axle
+    return fn("brixius", c, s, 0.0, deflection_ratio=0.2, width=b, diameter=d)
+
+
+@needs_ext_cases
+@pytest.mark.parametrize("direction", ["loaded", "unloaded"])
+def test_bogie_tracks_case_traction_braking_and_speed(direction):
+    m = CLAMBUNK
+    case = load_case("bogie_tracks_clambunk_us")
+    for seg in case["segments"]:
+        r = seg[direction]
+        loaded = direction == "loaded"
+        T = math.atan(seg["slope"] / 100)
+        theta = T if loaded else -T
+        P2 = seg["log_tangential_force"] if loaded else 0.0
+        front, rear = _clambunk_axles(seg, r)
+        # contact stress: the track's mean pressure N2*0.5/(30*70)
+        stress = bt.track_contact_stress(r["rear_load"] * 0.5, m["track_width"], m["track_length"])
+        assert float(stress) == approx(r["contact_stress_rear"], CASE_REL)
+        # the slip found brackets F = 0 (Part A §3.3/3.4 with Brixius GT - MR)
+        pull = (1.1 * P2 if loaded else 0.0) + m["W"] * math.sin(theta)
+
+        def net(s, front=front, rear=rear, pull=pull):
+            return (
+                sum(
+                    a[0]
+                    * (_brixius(tm.gross_traction, a, s) - _brixius(tm.motion_resistance, a, s))
+                    for a in (front, rear)
+                )
+                - pull
+            )
+
+        S = r["slip"]
+        assert net(S) > 0
+        if S > 0.002:
+            assert net(S - 0.001) <= 0
+        # braking, all axles braked with mu0 of each axle's Bn
+        mu = [
+            tm.soil_traction_limit("brixius", a[1], deflection_ratio=0.2, width=a[2], diameter=a[3])
+            for a in (front, rear)
+        ]
+        mr0 = [_brixius(tm.motion_resistance, a, 0.0) for a in (front, rear)]
+        common = (P2, m["W"], theta)
+        K = br.load_transfer_factor(m["W"], m["Yc"], m["L"], m["TurnWt"] if loaded else 0, m["Yp"])
+        Wd = m["W"] + (m["TurnWt"] if loaded else 0.0)
+        F0 = br.braking_force(mu[0], mu[1], front[0], rear[0], *common)
+        a = br.braking_deceleration(F0, Wd, mu[0], mu[1], K)
+        assert float(a) == approx(r["braking_deceleration"], CASE_REL)
+        v_stop = br.stopping_speed(a, m["t_r"], m["d_s"])
+        assert float(v_stop) / MPH == approx(r["stopping_speed"], CASE_REL)
+        f_free = br.free_rolling_force(front[0], rear[0], mr0[0], mr0[1], *common)
+        assert float(f_free) == approx(r["free_rolling_force"], CASE_REL)
+        v_cap = br.brake_capacity_speed(m["brake_power"], f_free)
+        expected_cap = r["brake_capacity_speed"]
+        assert float(v_cap) / MPH == (
+            math.inf if expected_cap is None else approx(expected_cap, CASE_REL)
+        )
+        # Part A's speed with MR at the slip found, the cap, and the braking limits
+        resistance = sum(ax[0] * _brixius(tm.motion_resistance, ax, S) for ax in (front, rear))
+        V_power = (1 - S) * m["h1"] * 33000 / (resistance + P2 + m["W"] * math.sin(theta))
+        V = m["cap"] if V_power < 0 or V_power > m["cap"] else V_power
+        k = int(br.governing_speed_limit(V_power, m["cap"], v_stop, v_cap))
+        assert br.SPEED_LIMITS[k] == r["speed_limit"]
+        assert float(br.braked_speed(V, v_stop, v_cap)) / MPH == approx(r["speed"], CASE_REL)
+
+
+@needs_ext_cases
+def test_bogie_tracks_case_rut():
+    # Round trip: front unloaded N5/2 (tire), one track pass N6*0.5 per side, front loaded
+    # N1/2, track N2*0.5 (C-5), each rut = 4.61*D1/(BCI/NGP)^2.6 with the tire's D1 = 64,
+    # z = sqrt(z^2 + rut^2); passes = complete round trips before z >= max_rut_depth (8 in).
+    m = CLAMBUNK
+    case = load_case("bogie_tracks_clambunk_us")
+    bd = bt.track_bd(30, 70, 64, bt.tire_contact_length(64, 0.2, 26))
+    toml_slash = {1: 4.0, 2: 0.0, 3: 10.0, 4: 0.0}
+    for seg, expected in zip(case["segments"], case["rut"], strict=True):
+        sf = rut.slash_factor(toml_slash[seg["index"]])
+        u, lo = seg["unloaded"], seg["loaded"]
+        ngp = [
+            rut.wheel_ground_pressure(u["front_load"] / 2, m["b"], m["d"], sf),
+            bt.track_ground_pressure(u["rear_load"] * 0.5, bd, sf),
+            rut.wheel_ground_pressure(lo["front_load"] / 2, m["b"], m["d"], sf),
+            bt.track_ground_pressure(lo["rear_load"] * 0.5, bd, sf),
+        ]
+        per_pass = [float(rut.rut_per_pass(seg["cone_index"], p, m["d"])) for p in ngp]
+        z, trips, stopped = 0.0, 0, False
+        while trips < 500 and not stopped:
+            for depth in per_pass:
+                z = math.sqrt(z * z + depth * depth)
+                if z >= 8.0:
+                    stopped = True
+                    break
+            else:
+                trips += 1
+        assert trips == expected["passes"]
+        assert (not stopped) == expected["passes_exceed_limit"]
+        assert z == approx(expected["end_rut_depth"], CASE_REL)
