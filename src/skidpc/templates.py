@@ -274,7 +274,7 @@ def scenario_template(
             for speed, pull in _GEARS:
                 lines += ["", "[[vehicle.gears]]                 # lowest gear first (1 to 6)"]
                 lines += _lines(Gear, {"speed": speed, "drawbar_pull": pull}, "gears", system)
-    operation = dict(_OPERATION)
+    operation: dict[str, Any] = dict(_OPERATION)
     if kind == "forwarder":
         operation.update(
             {
