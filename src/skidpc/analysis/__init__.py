@@ -29,8 +29,17 @@ def evaluate_scenario(scenario: Scenario) -> Evaluation:
 
 
 def run(scenario: Scenario, units: UnitSystem | None = None) -> RunResult:
-    """Analyse a scenario; the result is in ``units`` (default: the scenario's units)."""
-    return result_of(evaluate_scenario(scenario)).in_units(units or scenario.units)
+    """Analyse a scenario; the result is in ``units`` (default: the scenario's units).
+
+    With a ``[max_load]`` table the result carries the maximum load for the conditions
+    (extensions.md C-3, :func:`.maxload.max_load`)."""
+    us = scenario.to_us()
+    result = result_of(evaluate(ScenarioValues(us)))
+    if us.wants_max_load:
+        from .maxload import max_load
+
+        result = result.model_copy(update={"max_load": max_load(us)})
+    return result.in_units(units or scenario.units)
 
 
 def pass_ruts(scenario: Scenario) -> tuple[RunResult, npt.NDArray[np.float64] | None]:

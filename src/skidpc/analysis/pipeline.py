@@ -63,6 +63,12 @@ class MachineModel(Protocol):
     def error(self, segments: Any, values: ScenarioValues, v: int, j: int) -> Diagnostic:
         """The diagnostic of the first failing check of segment ``j`` of variant ``v``."""
 
+    def warnings(self, values: ScenarioValues, segments: Any, v: int) -> list[Diagnostic]:
+        """Warnings of a run that went through (variant ``v``)."""
+
+    def rut_warnings(self, values: ScenarioValues, count: int) -> list[Diagnostic]:
+        """Warnings on the rut analysis of ``count`` segments."""
+
     def limits(self, segments: Any) -> dict[str, FloatArray]:
         """Per (variant, segment): ``slip``, ``unloaded_slip`` and, for wheeled machines,
         the axle loads of both directions and ``stopping_short`` (C-3 limits)."""
@@ -81,6 +87,14 @@ class ArrayModel:
     ) -> None:
         self.checks, self.tracked = checks, tracked
         self.inputs, self.segments, self.pass_ruts = inputs, segments, pass_ruts
+
+    def warnings(self, values: ScenarioValues, segments: Any, v: int) -> list[Diagnostic]:
+        """Warnings of a run that went through; none unless a family adds its own."""
+        return []
+
+    def rut_warnings(self, values: ScenarioValues, count: int) -> list[Diagnostic]:
+        """Warnings on the rut analysis; none unless a family adds its own."""
+        return []
 
 
 def machine_model(sc: Scenario) -> MachineModel:
@@ -262,8 +276,9 @@ def result_of(ev: Evaluation, v: int = 0) -> RunResult:
         )
     common["segments"] = _segment_results(ev, v, S)
     summary = _summary(ev, v)
+    notes = ev.model.warnings(ev.values, ev.segments, v)  # the extensions' warnings
     if ev.rut is None:
-        return RunResult(**common, ok=True, summary=summary, rut=None, diagnostics=[])
+        return RunResult(**common, ok=True, summary=summary, rut=None, diagnostics=notes)
     blocked = int(ev.rut_blocked[v])
     if blocked >= 0:
         stop = diag.rut_clearance_error(
@@ -272,8 +287,11 @@ def result_of(ev: Evaluation, v: int = 0) -> RunResult:
             float(ev.clearance[v]),
             ev.model.tracked,
         )
-        return RunResult(**common, ok=False, summary=summary, rut=None, diagnostics=[stop])
-    warnings = diag.rut_range_warnings(_profile(ev, "cone_index", v), _profile(ev, "slash", v))
+        return RunResult(**common, ok=False, summary=summary, rut=None, diagnostics=[stop, *notes])
+    warnings = notes + diag.rut_range_warnings(
+        _profile(ev, "cone_index", v), _profile(ev, "slash", v)
+    )
+    warnings += ev.model.rut_warnings(ev.values, S)
     table = [
         RutResult(
             index=j + 1,

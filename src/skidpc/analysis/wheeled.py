@@ -20,6 +20,7 @@ from ..models.rut import wheel_pass_loads, wheel_rut_per_pass
 from ..models.traction_models import DEFAULT_DEFLECTION_RATIO
 from ..results import BrakedWheeledDirection, Diagnostic, RunResult, WheeledDirection
 from ..scenario import Scenario
+from . import wheeled_warnings as notes
 from .braking import BRAKED_CODES, Braking
 from .pipeline import ArrayModel
 from .values import ScenarioValues, require_us
@@ -165,9 +166,24 @@ class WheeledModel(ArrayModel):
         )
         return loaded, unloaded
 
+    def warnings(self, values: ScenarioValues, r: WheeledSegments, v: int) -> list[Diagnostic]:
+        """The traction model's range (C-1) and the braking warnings (C-2)."""
+        return notes.traction_range(values, v) + notes.braking(values, r, v)
+
+    def rut_warnings(self, values: ScenarioValues, count: int) -> list[Diagnostic]:
+        """The rut model applied to bogie tracks (C-5)."""
+        return notes.bogie_track_ruts(values, count)
+
     def limits(self, r: WheeledSegments) -> dict[str, FloatArray]:
-        """Slips and axle loads of both directions, for the maximum-load search (C-3)."""
-        return {
+        """Slips and axle loads of both directions and, with braking, the stopping speeds
+        below MinSpeed, for the maximum-load search (C-3)."""
+        extra = {}
+        if r.loaded_braking is not None and r.unloaded_braking is not None:
+            short = (r.loaded_braking.stopping_short != 0) | (
+                r.unloaded_braking.stopping_short != 0
+            )
+            extra["stopping_short"] = short
+        return extra | {
             "slip": r.slip,
             "unloaded_slip": r.unloaded_slip,
             "front_load": r.front_load,
