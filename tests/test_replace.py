@@ -26,7 +26,11 @@ from skidpc.scenario import (
 )
 from skidpc.units import INPUT_UNITS, UNIT_LABELS
 
+from .conftest import CASES
+
 EXAMPLES = Path(__file__).parents[1] / "examples"
+#: The examples and the Part C worked cases (every new table and field).
+FILES = sorted(EXAMPLES.glob("*.toml")) + sorted((CASES / "ext").glob("*.toml"))
 
 
 @pytest.fixture
@@ -50,9 +54,9 @@ def _file_problems(tmp_path: Path, sc: Scenario, section: str, key: str, value: 
     return err.value.problems
 
 
-@pytest.mark.parametrize("name", sorted(p.name for p in EXAMPLES.glob("*.toml")))
-def test_dump_revalidates_to_the_same_scenario(name: str) -> None:
-    sc = load_scenario(EXAMPLES / name)
+@pytest.mark.parametrize("file", FILES, ids=lambda p: p.stem)
+def test_dump_revalidates_to_the_same_scenario(file: Path) -> None:
+    sc = load_scenario(file)
     assert validate_scenario(sc.model_dump(exclude_none=True)) == sc
     assert sc.replace({}) == sc
 
@@ -209,6 +213,7 @@ def test_each_unit_declared_once() -> None:
 _WEIRD: list[Any] = [
     None, [], {}, "x", True, 0, -1, -0.0, 1e308, -1e308, 5e-324, float("nan"),
     float("inf"), 10**400, [1, 2], {"a": 1}, "rigid", "full", "si", "forwarder", 100.0001,
+    "brixius", "rear", "whole_tree", 0.0911, 0.55, 500,
 ]  # fmt: skip
 
 
@@ -234,10 +239,10 @@ def _mutated(rng: random.Random, data: Any) -> Any:
     return data
 
 
-@pytest.mark.parametrize("name", sorted(p.name for p in EXAMPLES.glob("*.toml")))
-def test_mutated_files_raise_only_scenario_errors_with_paths(name: str) -> None:
-    raw = tomllib.loads((EXAMPLES / name).read_text())
-    rng = random.Random(name)
+@pytest.mark.parametrize("file", FILES, ids=lambda p: p.stem)
+def test_mutated_files_raise_only_scenario_errors_with_paths(file: Path) -> None:
+    raw = tomllib.loads(file.read_text())
+    rng = random.Random(file.name)
     for _ in range(300):
         data = _mutated(rng, raw)
         try:

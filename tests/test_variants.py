@@ -203,6 +203,65 @@ def test_cross_rules_one_by_one() -> None:
     assert arch.tolist() == [False, True]
 
 
+def test_part_c_rules_one_by_one() -> None:
+    sc = load_scenario(EXAMPLES[0])  # hitch 60 in (H = 5 ft), log 40 ft, butt first, arch
+    assert sc.kind == "rubber_tired_skidder" and sc.wants_rut
+
+    def bad(cols: dict[str, Any]) -> list[bool]:
+        return invalid_variants(sc, {p: np.array(c) for p, c in cols.items()}).tolist()
+
+    # the rigid log lifts the arch rule (log 6 ft) and has its own three (C-4)
+    assert bad({"model.log": ["whole_tree", "rigid"], "operation.log_length": [6.0, 6.0]}) == [
+        True,
+        False,
+    ]
+    assert bad({"model.log": ["rigid", "rigid"], "operation.log_length": [5.0, 5.01]}) == [
+        True,
+        False,
+    ]
+    rigid = {"model.log": ["rigid"] * 3}
+    assert bad({**rigid, "operation.hold_distance": [15.9, 16.0, 0.0]}) == [False, True, False]
+    assert bad({**rigid, "operation.log_cg_distance": [39.9, 40.0, 0.5]}) == [False, True, False]
+    assert bad(
+        {
+            **rigid,
+            "operation.butt_first": [False, False, True],
+            "operation.hold_distance": [23.9, 24, 20],
+        }
+    ) == [False, True, True]
+    # [max_load]: max_slip within the model's range, required_trips with rut limits
+    assert bad(
+        {
+            "model.traction": ["ashmore", "ashmore", "brixius"],
+            "max_load.max_slip": [0.0911, 0.09, 0.09],
+        }
+    ) == [False, True, False]
+    assert bad({"max_load.required_trips": [0, 1, 500, 501]}) == [True, False, False, True]
+    no_rut = load_scenario(next(p for p in EXT_CASES if "noncontiguous" in p.stem))
+    assert invalid_variants(no_rut, {"max_load.required_trips": np.array([1, 20])}).all()
+    # a table a column creates needs its required fields
+    fwd = load_scenario(next(p for p in EXAMPLES if p.stem == "forwarder"))
+    assert invalid_variants(fwd, {"vehicle.bogie_tracks.width": np.array([30.0])}).all()
+    both = {"vehicle.bogie_tracks.width": np.array([30.0, 0.0])}
+    both["vehicle.bogie_tracks.contact_length"] = np.array([70.0, 70.0])
+    assert invalid_variants(fwd, both).tolist() == [False, True]
+
+
+def test_part_c_on_a_tracked_machine() -> None:
+    sc = load_scenario(next(p for p in EXAMPLES if "tracked" in p.stem))
+    for path, col in [
+        ("model.traction", np.array(["ashmore"])),
+        ("operation.stopping_distance", np.array([15.0])),
+        ("operation.reaction_time", np.array([1.0])),
+        ("max_load.max_front_axle_load", np.array([1000.0])),
+    ]:
+        assert invalid_variants(sc, {path: col}).all(), path
+    slip = invalid_variants(sc, {"max_load.max_slip": np.array([0.002, 0.0019, 0.05])})
+    assert slip.tolist() == [False, True, False]
+    rigid = invalid_variants(sc, {"model.log": np.array(["rigid", "whole_tree"])})
+    assert rigid.tolist() == [False, False]
+
+
 def test_tracked_rules_and_int_columns() -> None:
     sc = load_scenario(next(p for p in EXAMPLES if "tracked" in p.stem))
     got = invalid_variants(
