@@ -812,3 +812,143 @@ def test_bogie_tracks_case_rut():
         assert trips == expected["passes"]
         assert (not stopped) == expected["passes_exceed_limit"]
         assert z == approx(expected["end_rut_depth"], CASE_REL)
+
+
+# ---------------------------------------------------------------------------------------
+# C-2 with rear-only brakes and C-0 ratings: maxload_rear_brakes_skidder_us
+# ---------------------------------------------------------------------------------------
+
+REAR_BRAKED = {**SKIDDER, "WR": 14000.0, "cap": 6 * MPH, "t_r": 1.5, "d_s": 6.0}
+
+
+def _rear_braked_limits(seg_slope, ci, front, rear, P2, turn_weight, loaded):
+    """a, v_stop, F_free, F_hold, K of the rear-braked skidder (front rolls with MR(0))."""
+    m = REAR_BRAKED
+    T = math.atan(seg_slope / 100)
+    theta = T if loaded else -T
+    c_f = tires.freitag_numeric(ci, m["b"], m["d"], front * 0.5)
+    c_r = tires.freitag_numeric(ci, m["b"], m["d"], rear * 0.5)
+    mr_f = tm.motion_resistance("ashmore", c_f, 0.0, front * 0.5 / m["WR"])
+    mr_r = tm.motion_resistance("ashmore", c_r, 0.0, rear * 0.5 / m["WR"])
+    front_braked, rear_braked = br.BRAKED_AXLES["rear"]
+    e_f = br.braking_coefficient(front_braked, tm.soil_traction_limit("ashmore", c_f), mr_f)
+    e_r = br.braking_coefficient(rear_braked, tm.soil_traction_limit("ashmore", c_r), mr_r)
+    K = br.load_transfer_factor(m["W"], m["Yc"], m["L"], turn_weight, m["Yp"])
+    common = (P2, m["W"], theta)
+    a = br.braking_deceleration(
+        br.braking_force(e_f, e_r, front, rear, *common), m["W"] + turn_weight, e_f, e_r, K
+    )
+    hold = br.holding_force(
+        front, rear, e_f, e_r, *common, front_braked=front_braked, rear_braked=rear_braked
+    )
+    return {
+        "a": a,
+        "v_stop": br.stopping_speed(a, m["t_r"], m["d_s"]),
+        "f_free": br.free_rolling_force(front, rear, mr_f, mr_r, *common),
+        "hold": hold,
+        "K": K,
+    }
+
+
+@needs_ext_cases
+def test_rear_brakes_case_with_load_transfer_and_ratings():
+    case = load_case("maxload_rear_brakes_skidder_us")
+    for seg in case["segments"]:
+        for direction in ("loaded", "unloaded"):
+            r = seg[direction]
+            loaded = direction == "loaded"
+            x = _rear_braked_limits(
+                seg["slope"],
+                seg["cone_index"],
+                r["front_load"],
+                r["rear_load"],
+                seg["log_tangential_force"] if loaded else 0.0,
+                REAR_BRAKED["TurnWt"] if loaded else 0.0,
+                loaded,
+            )
+            assert float(x["a"]) == approx(r["braking_deceleration"], CASE_REL)
+            assert float(x["v_stop"]) / MPH == approx(r["stopping_speed"], CASE_REL)
+            assert float(x["f_free"]) == approx(r["free_rolling_force"], CASE_REL)
+            assert not bool(br.brakes_cannot_hold(x["hold"], x["a"]))
+            assert not bool(br.rear_axle_lifts(x["K"], x["a"], r["rear_load"]))
+    # segment 1 loaded: v_stop = 1.94 mph < min_speed 2.0 (stopping_speed_below_min)
+    assert case["diagnostics"][0]["code"] == "stopping_speed_below_min"
+    assert case["segments"][0]["loaded"]["stopping_speed"] < 2.0
+
+
+@needs_ext_cases
+def test_rear_brakes_case_minimum_turn_weight_is_the_stopping_limit():
+    # C-3's min_turn_weight 9909.375 lb (segment 1, -25 %): the bisection's last pair is
+    # 9908.59375 (infeasible) and 9909.375 (feasible); the constraint there is v_stop >=
+    # min_speed = 2 mph: the logs load the braked rear axle, so a heavier turn stops better.
+    case = load_case("maxload_rear_brakes_skidder_us")
+    assert case["max_load"]["min_turn_weight"] == 9909.375
+    T = math.atan(-0.25)
+
+    def v_stop_mph(turn_weight):
+        f = logforces.arch_log_forces(turn_weight, 40, logforces.hook_height(60), T, 0.6)
+        ax = traction.loaded_axle_loads(22000, 120, 48, 42, 20, 60, f.vertical, f.tangential, T)
+        x = _rear_braked_limits(
+            -25, 200, float(ax.front), float(ax.rear), f.tangential, turn_weight, True
+        )
+        return float(x["v_stop"]) / MPH
+
+    assert v_stop_mph(8000) == approx(case["segments"][0]["loaded"]["stopping_speed"], CASE_REL)
+    assert v_stop_mph(9908.59375) < 2.0 <= v_stop_mph(9909.375)
+
+
+@needs_ext_cases
+def test_ashmore_with_published_ratings_case_slips_and_speeds():
+    # C-0: WR = 14000 lb per tire in the load-ratio terms (N/2/14000), Ashmore via the
+    # dispatcher; the slip found brackets F = 0 on the seed's grid (start 0.09000001).
+    case = load_case("maxload_noncontiguous_skidder_us")
+    W, WR, h1, cap = 22000.0, 14000.0, 0.8 * 120, 6 * MPH
+    for seg in case["segments"]:
+        T = math.atan(seg["slope"] / 100)
+        P2 = seg["log_tangential_force"]
+        for direction in ("loaded", "unloaded"):
+            r = seg[direction]
+            theta = T if direction == "loaded" else -T
+            p2 = P2 if direction == "loaded" else 0.0
+            axles = [
+                (n, tires.freitag_numeric(seg["cone_index"], 28.1, 64, n * 0.5), n * 0.5 / WR)
+                for n in (r["front_load"], r["rear_load"])
+            ]
+
+            def net(s, axles=axles, p2=p2, theta=theta):
+                thrust = sum(
+                    n
+                    * (
+                        tm.gross_traction("ashmore", c, s, lr)
+                        - tm.motion_resistance("ashmore", c, s, lr)
+                    )
+                    for n, c, lr in axles
+                )
+                return thrust - 1.1 * p2 - W * math.sin(theta)
+
+            S = r["slip"]
+            assert net(S) > 0
+            if S > 0.0915:  # 0.09100001 is the seed grid's lowest slip
+                assert net(S - 0.001) <= 0
+            resistance = sum(n * tm.motion_resistance("ashmore", c, S, lr) for n, c, lr in axles)
+            V = (1 - S) * h1 * 33000 / (resistance + p2 + W * math.sin(theta))
+            V = cap if V < 0 or cap < V else V
+            assert approx(r["speed"], CASE_REL) == V / MPH
+
+
+@needs_ext_cases
+def test_traction_range_warnings_of_the_cases():
+    # traction_wismer_luth_forwarder_warn_us: b/d = 28/54 = 0.519 > 0.5 and delta/h = 0.30
+    # > 0.25, one warning for the run (segment null) naming both.
+    case = load_case("traction_wismer_luth_forwarder_warn_us")
+    (warning,) = [d for d in case["diagnostics"] if d["code"] == "traction_model_out_of_range"]
+    assert warning["segment"] is None
+    assert "0.519" in warning["message"] and "0.3" in warning["message"]
+    v = tm.traction_range_violations("wismer_luth", 28, 54, 0.30)
+    assert bool(v["width_diameter_ratio"]) and bool(v["deflection_ratio"])
+    # bogie_tracks_clambunk_us (brixius, default 0.2): the tire 28.1/64 = 0.439 and the
+    # track 30/148.10 = 0.2026 are inside 0.1..0.7; no warning.
+    case = load_case("bogie_tracks_clambunk_us")
+    assert not [d for d in case["diagnostics"] if d["code"] == "traction_model_out_of_range"]
+    assert not any(tm.traction_range_violations("brixius", 28.1, 64, 0.2).values())
+    assert not any(tm.traction_range_violations("brixius", 30, 148.10099, 0.2).values())
