@@ -952,3 +952,15 @@ def test_traction_range_warnings_of_the_cases():
     assert not [d for d in case["diagnostics"] if d["code"] == "traction_model_out_of_range"]
     assert not any(tm.traction_range_violations("brixius", 28.1, 64, 0.2).values())
     assert not any(tm.traction_range_violations("brixius", 30, 148.10099, 0.2).values())
+
+
+@given(st.floats(0.5, 300), st.floats(0, 1), st.floats(0, 1), st.floats(0, 1))
+def test_brixius_net_traction_is_concave_in_slip(bn, s1, s2, w):
+    # GT is a(1 - e^(-7.5 s)) + 0.04 (concave) and MR linear in s, so GT - MR is concave:
+    # {s: F(s) > 0} is one interval and the first positive slip is its left end. A search
+    # that assumes F increasing may probe right of that interval and report a failure.
+    def net(s):
+        return float(tm.brixius_gross_traction(bn, s) - tm.brixius_motion_resistance(bn, s))
+
+    mid = w * s1 + (1 - w) * s2
+    assert net(mid) >= w * net(s1) + (1 - w) * net(s2) - 1e-12
