@@ -22,7 +22,7 @@ from ..results import Diagnostic, RunResult, TrackedDirection
 from ..scenario import Scenario
 from .diagnostics import Direction
 from .pipeline import ArrayModel
-from .tracked_checks import CHECKS, SUGGESTIONS
+from .tracked_checks import CHECKS, LIFTS_OFF, SUGGESTIONS
 from .values import LoadAndProfile, ScenarioValues, require_us
 
 FloatArray = npt.NDArray[np.float64]
@@ -66,6 +66,8 @@ class TrackedInputs(LoadAndProfile):
     gear_pull: ArrayLike  # lb, (..., gears)
     coarse: ArrayLike  # bool: soil "coarse"
     multiple: ArrayLike  # bool: traffic "multiple"
+    hold_distance: ArrayLike = 0.0  # C-4 rigid log g [ft]
+    log_cg_distance: ArrayLike = np.nan  # C-4 c [ft]; NaN: 0.4·l3·T8
 
 
 @dataclass(frozen=True)
@@ -267,7 +269,7 @@ def _direction(
 
     power = [resist1 > dp1, dp1 - cr1 - fgrade <= bo, resist > dp1, dp1 - cr - fgrade <= bo]
     failures = [immobile, search_failed, *power, traction, breakout_traction, spin, slip_bad]
-    failure = np.select(failures, list(range(1, len(CHECKS) + 1)), 0).astype(np.intp)
+    failure = np.select(failures, list(range(1, len(failures) + 1)), 0).astype(np.intp)
     return TrackedDirectionArrays(
         gross_weight=gcw,
         resultant_location=xr,
@@ -347,8 +349,11 @@ def tracked_segments(x: TrackedInputs) -> TrackedSegments:
         a["skid_resistance"],
         a["butt_first"] != 0,
         wheeled=False,
+        hold_distance=a["hold_distance"],
+        cg_distance=a["log_cg_distance"],
     )
     maxtens = np.where(model == 2, np.nan, logforces.winch_tension(P1, P2, Wt, T))
+    lifts_off = (model == LOG_MODELS.index("rigid")) & (Wt != 0) & ~(q > 0)  # C-4
 
     zeros = np.zeros(n)
     unloaded = _direction(a, layout, speeds, pulls, -T, zeros, zeros, zeros)
@@ -358,7 +363,10 @@ def tracked_segments(x: TrackedInputs) -> TrackedSegments:
     with np.errstate(divide="ignore", invalid="ignore"):
         travel = production.segment_travel_time(a["distance"], V2, V3)
     failure = np.where(unloaded.failure > 0, unloaded.failure, loaded.failure)
-    direction = np.select([unloaded.failure > 0, loaded.failure > 0], [0, 1], -1).astype(np.intp)
+    failure = np.where(lifts_off, LIFTS_OFF, failure)
+    direction = np.select(
+        [lifts_off, unloaded.failure > 0, loaded.failure > 0], [1, 0, 1], -1
+    ).astype(np.intp)
     return TrackedSegments(
         log_normal_force=q.reshape(shape),
         log_tangential_force=P2.reshape(shape),
@@ -398,6 +406,7 @@ def inputs_from_scenario(sc: Scenario | ScenarioValues) -> TrackedInputs:
         coarse=x.segment("soil") == "coarse",
         multiple=x.segment("traffic") == "multiple",
         **x.load_and_profile(),
+        **x.log_extensions(),
     )
 
 

@@ -138,5 +138,16 @@ CHECKS: tuple[Check, ...] = (
     ),
 )
 
+#: ``failure`` of a segment whose rigid log lifts off the ground (C-4), loaded direction.
+LIFTS_OFF = len(CHECKS) + 1
+CHECKS += (
+    Check(
+        "log_lifts_off",
+        "The log's far end lifts off the ground on segment {j}: lower the hold point or use "
+        "a longer log model",
+        "lower the hold point (hitch_height) or model the load as whole trees",
+    ),
+)
+
 #: The original's suggestion for each code (SkidPC 2000 message boxes).
 SUGGESTIONS = {c.code: c.suggestion for c in CHECKS}
