@@ -434,3 +434,19 @@ def test_cli_modules_keep_the_size_rules() -> None:
             if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef):
                 assert node.end_lineno is not None
                 assert node.end_lineno - node.lineno + 1 <= 80, f"{path.name}: {node.name}"
+
+
+def test_maxload_command_table_and_json() -> None:
+    # The C-3 worked case: 22,259.375 lb on the trail (segment 2 binds on the tire rating),
+    # 9,909.375 lb the smallest load rear-only brakes can stop (extensions.md C-3).
+    from .conftest import CASES
+
+    case = CASES / "ext" / "maxload_rear_brakes_skidder_us.toml"
+    table = runner.invoke(app, ["maxload", str(case)])
+    assert table.exit_code == 0, table.output
+    assert "22,259" in table.output and "tire_load_exceeded (segment 2)" in table.output
+    out = runner.invoke(app, ["maxload", str(case), "--format", "json", "--units", "si"])
+    data = json.loads(out.output)
+    assert data["units"] == "si"
+    assert data["turn_weight"] == pytest.approx(22259.375 * 0.45359237, rel=1e-9)
+    assert data["min_turn_weight"] == pytest.approx(9909.375 * 0.45359237, rel=1e-9)

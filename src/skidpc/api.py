@@ -22,7 +22,7 @@ import numpy.typing as npt
 from .analysis import run as _run
 from .analysis.pipeline import Evaluation, evaluate
 from .analysis.values import Location, ScenarioValues
-from .results import RunResult
+from .results import MaxLoad, RunResult
 from .scenario import Scenario, ScenarioError, apply_preset, load_scenario, validate_scenario
 from .units import UnitSystem, input_to_us, output_factor
 
@@ -31,7 +31,7 @@ if TYPE_CHECKING:
 
 PresetResolver = Callable[[str], Mapping[str, Any] | None]
 
-__all__ = ["load", "run", "sweep", "SUMMARY_FIELDS"]
+__all__ = ["load", "max_load", "run", "sweep", "SUMMARY_FIELDS"]
 
 #: The summary fields of the result JSON, in its order (columns of :func:`sweep`).
 SUMMARY_FIELDS = (
@@ -79,6 +79,15 @@ def run(scenario: Scenario, units: UnitSystem | None = None) -> RunResult:
     if not isinstance(scenario, Scenario):
         raise TypeError(f"run takes a Scenario (skidpc.load), not {type(scenario).__name__}")
     return _run(scenario, units)
+
+
+def max_load(scenario: Scenario, units: UnitSystem | None = None) -> MaxLoad:
+    """The maximum load for the conditions (extensions.md C-3) in ``units`` (default: the
+    scenario's), with the scenario's ``[max_load]`` limits or their defaults: the trail's
+    largest feasible turn weight, what binds it and where, and each segment's own."""
+    from .analysis.maxload import max_load as search
+
+    return search(scenario.to_us()).converted(units or scenario.units)
 
 
 # --------------------------------------------------------------------------- sweep

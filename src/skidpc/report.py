@@ -10,7 +10,7 @@ from rich.table import Table
 from rich.text import Text
 
 from .models.rut import MAX_ROUND_TRIPS
-from .results import RunResult, TrackedDirection
+from .results import MaxLoad, RunResult, TrackedDirection
 from .units import UnitSystem, label
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -201,4 +201,30 @@ def sale_unit_table(unit: SaleUnitResult, title: str) -> Table:
         num(unit.cost_per_unit),
         style="bold",
     )
+    return table
+
+
+def max_load_table(found: MaxLoad, units: UnitSystem, title: str) -> Table:
+    """The maximum load for the conditions (extensions.md C-3): the trail, then each segment."""
+    unit = label("mass", units)
+    table = Table(title=title, title_justify="left")
+    for head in ("", f"Max turn weight ({unit})", "Binding", f"Min turn weight ({unit})"):
+        table.add_column(head, justify="right" if "weight" in head else "left")
+    table.add_column("Contiguous")
+
+    def row(
+        name: str, weight: float | None, binding: str | None, low: float | None, c: bool
+    ) -> None:
+        table.add_row(name, fmt(weight, 0), binding or "", fmt(low, 0), "yes" if c else "no")
+
+    where = f" (segment {found.segment})" if found.segment else ""
+    row(
+        "Trail",
+        found.turn_weight,
+        (found.binding or "") + where,
+        found.min_turn_weight,
+        found.contiguous,
+    )
+    for s in found.segments:
+        row(f"Segment {s.index}", s.turn_weight, s.binding, s.min_turn_weight, s.contiguous)
     return table

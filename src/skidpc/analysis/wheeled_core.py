@@ -261,7 +261,8 @@ def wheeled_segments(x: WheeledInputs) -> WheeledSegments:
     fail_tire = (N1 / 2 > WR1) | (N2 / rear_tires > WR2)
     demand = traction.BREAKOUT_FACTOR * P2 + W * np.sin(T)
     n = N1.size
-    loaded = traction.slip_search(lambda S: out.pull(S) - demand, n, start)
+    monotone = method != "brixius"  # Brixius's net traction falls past a peak slip
+    loaded = traction.slip_search(lambda S: out.pull(S) - demand, n, start, monotone)
     PP_last = out.pull(np.full(n, traction.last_coarse_slip(start)))
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         C4 = (demand - PP_last) / demand * 100.0
@@ -273,7 +274,7 @@ def wheeled_segments(x: WheeledInputs) -> WheeledSegments:
     N5, N6 = traction.unloaded_axle_loads(W, L, Xc, Yc, T, B)
     back, fail_front_u, fail_rear_u = _axles(N5, N6, a, rated, method)
     climb = W * np.sin(-T)
-    unloaded = traction.slip_search(lambda S1: back.pull(S1) - climb, n, start)
+    unloaded = traction.slip_search(lambda S1: back.pull(S1) - climb, n, start, monotone)
     V3 = traction.travel_speed(
         a["workpace"],
         unloaded.slip,

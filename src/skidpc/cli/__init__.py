@@ -18,6 +18,7 @@ import typer
 
 from .common import EXIT_INVALID, EXIT_MODEL_ERROR, EXIT_OK
 from .compare import compare_command, unit_command
+from .maxload import maxload_command
 from .run import run_command, rut_command, schema_command, validate_command
 from .serve import serve_command
 from .vehicles import new_command, vehicles_app
@@ -59,6 +60,7 @@ app.command("run")(run_command)
 app.command("validate")(validate_command)
 app.command("schema")(schema_command)
 app.command("rut")(rut_command)
+app.command("maxload")(maxload_command)
 app.command("compare")(compare_command)
 app.command("unit")(unit_command)
 app.command("serve")(serve_command)

@@ -61,23 +61,6 @@ def new_command(
 vehicles_app = typer.Typer(help="The vehicle catalogue.", no_args_is_help=False)
 
 
-def _catalogue_rows(machines: dict[str, Machine]) -> list[dict[str, Any]]:
-    return [
-        {
-            "name": m.name,
-            "label": m.label,
-            "kind": m.kind,
-            "weight_lb": m.vehicle.get("weight"),
-            "engine_power_hp": m.vehicle.get("engine_power"),
-            "source": m.source,
-            "sources": m.sources,
-            "estimates": m.estimates,
-            "origin": m.origin,
-        }
-        for m in machines.values()
-    ]
-
-
 def _catalogue_table(machines: dict[str, Machine]) -> Table:
     from rich.table import Table
 
@@ -122,7 +105,9 @@ def vehicles_list(
 
         sys.stdout.write(markdown_table(machines))
     elif fmt is CatalogueFormat.json:
-        sys.stdout.write(json.dumps(_catalogue_rows(machines), indent=2) + "\n")
+        from ..catalogue import catalogue_json
+
+        sys.stdout.write(json.dumps(catalogue_json(machines), indent=2) + "\n")
     else:
         console().print(_catalogue_table(machines))
 

@@ -161,7 +161,18 @@ class SlipSearch(NamedTuple):
     failed: BoolArray
 
 
-def slip_search(net_force: NetForce, n: int, start: float = SLIP_SEARCH["start"]) -> SlipSearch:
+def _first_positive_scan(values: FloatArray, net_force: NetForce) -> npt.NDArray[np.intp]:
+    """As :func:`_first_positive`, by evaluating every column: for a net force that need
+    not increase with the slip (Brixius's, whose 0.5·s/√Bn resistance term makes it fall
+    past a peak), the literal step-by-step scan of SkidPC's loop."""
+    n, m = values.shape
+    positive = np.stack([net_force(values[:, k]) > 0 for k in range(m)], axis=1)
+    return np.where(positive.any(axis=1), np.argmax(positive, axis=1), m).astype(np.intp)
+
+
+def slip_search(
+    net_force: NetForce, n: int, start: float = SLIP_SEARCH["start"], monotone: bool = True
+) -> SlipSearch:
     """SkidPC 2000's slip search, bounded and vectorised (model-notes §3.3, A-5, A-6).
 
     SkidPC steps the slip from 0.09000001 by 0.01 until the net force F(S) turns
@@ -173,18 +184,31 @@ def slip_search(net_force: NetForce, n: int, start: float = SLIP_SEARCH["start"]
         increase with S.
     n : number of problems.
     start : first slip of the search (:func:`slip_grid`).
+    monotone : F increases with S (SkidPC's Ashmore model, Wismer–Luth); False scans every
+        grid point instead of bisecting (Brixius, extensions.md C-1), with the same answer
+        as the literal loop: the first grid point where F > 0.
 
     >>> r = slip_search(lambda s: s - 0.1234, 1)
     >>> print(f"{r.slip[0]:.8f}", bool(r.failed[0]))
     0.12400001 False
     >>> print(f"{slip_search(lambda s: s, 1, start=0.00000001).slip[0]:.8f}")
     0.00100001
+
+    A net force positive only between slips 0.2 and 0.3 (rising, then falling): the scan
+    finds its first positive point, where a bisection would see only its falling side.
+
+    >>> window = lambda s: np.where((s > 0.2) & (s < 0.3), 1.0, -1.0)
+    >>> print(f"{slip_search(window, 1, monotone=False).slip[0]:.8f}")
+    0.20000001
+    >>> bool(slip_search(window, 1).failed[0])  # the bisection misses the window
+    True
     """
     coarse, fine = slip_grid(start)
-    k = _first_positive(np.broadcast_to(coarse, (n, coarse.size)), net_force)
+    first = _first_positive if monotone else _first_positive_scan
+    k = first(np.broadcast_to(coarse, (n, coarse.size)), net_force)
     failed = k >= coarse.size
     fine_rows = fine[np.minimum(k, coarse.size - 1)]
-    m = _first_positive(fine_rows, net_force)
+    m = first(fine_rows, net_force)
     slip = np.where(failed, np.nan, fine_rows[np.arange(n), np.minimum(m, fine.shape[1] - 1)])
     return SlipSearch(slip, failed)
 
