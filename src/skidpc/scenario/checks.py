@@ -72,7 +72,13 @@ def _rigid_log(sc: Scenario) -> str | None:
         return None
     terms = rigid_terms(sc)
     H, l3, g, c = (float(t) for t in terms)
-    if not all(math.isfinite(t) for t in (H, l3, g, c)):
+    for name, term in (("hold_distance", g), ("log_cg_distance", c), ("log_length", l3)):
+        if not math.isfinite(term) and (name != "log_cg_distance" or op.log_cg_distance):
+            return (
+                f"operation.{name} = {getattr(op, name)!r}: too large, it overflows once "
+                "converted to feet"
+            )
+    if not all(math.isfinite(t) for t in (H, l3, g, c)):  # the default c of a huge log
         return (
             f"operation.log_length = {op.log_length!r}: too large, it overflows once "
             "converted to feet"
