@@ -166,6 +166,7 @@ def main() -> None:
     tracked_report(args.n, m)
     arithmetic_limit_report(x, rut_inputs, t_array / args.n)
     sweep_report(args.variants, args.run_sample)
+    maxload_report(1_000, 50)
 
 
 # ----------------------------------------------------------------------------- tracked
@@ -369,6 +370,43 @@ def arithmetic_limit_report(
         f"  limit {limit:12,.0f} seg/s; measured {1 / per_segment:12,.0f} seg/s "
         f"({limit * per_segment:.2f}x the limit's time)"
     )
+
+
+def random_trail(n: int, seed: int = 4) -> skidpc.Scenario:
+    """The bundled cable skidder on a trail of n random segments, with a [max_load] table."""
+    import tomllib
+
+    raw = tomllib.loads((ROOT / "examples" / "cable_skidder.toml").read_text())
+    rng = np.random.default_rng(seed)
+    raw["segment"] = [
+        {"distance": float(d), "slope": float(g), "cone_index": float(c), "max_rut_depth": 6.0}
+        for d, g, c in zip(
+            rng.uniform(50, 500, n), rng.uniform(-30, 25, n), rng.uniform(80, 240, n), strict=True
+        )
+    ]
+    raw["max_load"] = {}
+    return skidpc.load(raw).to_us()
+
+
+def maxload_report(n: int, sample: int) -> None:
+    """The maximum-load search (C-3) on n random segments through the array path (one
+    evaluation of loads x segments per step) against one search per segment in a loop."""
+    from skidpc.analysis.maxload import max_load
+
+    trail = random_trail(n)
+    max_load(random_trail(2))  # warm-up
+    t_array = timed(lambda: max_load(trail))
+
+    def loop() -> None:
+        for j in range(sample):
+            max_load(trail.replace({}).model_copy(update={"segment": [trail.segment[j]]}))
+
+    t_loop = timed(loop)
+    array_rate, loop_rate = n / t_array, sample / t_loop
+    print(f"maximum-load search (C-3) on {n:,d} random segments")
+    print(f"  array path : {array_rate:12,.0f} segments/s ({t_array:.3f} s)")
+    print(f"  loop       : {loop_rate:12,.0f} segments/s ({sample} one-segment searches)")
+    print(f"  ratio array/loop: {array_rate / loop_rate:,.0f}x")
 
 
 def sweep_rates(

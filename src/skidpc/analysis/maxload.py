@@ -128,23 +128,55 @@ def _bisect(
     good, bad = a.copy(), b.copy()
     while np.any(np.abs(bad - good) > TOLERANCE):
         mid = (good + bad) / 2.0
-        ok = _feasible_rows(us, limits, mid, rows)
+        ok = np.array([_passes(row) for row in _row_bindings(us, limits, mid, rows)])
         narrowing = np.abs(bad - good) > TOLERANCE
         good = np.where(narrowing & ok, mid, good)
         bad = np.where(narrowing & ~ok, mid, bad)
     return good, bad
 
 
-def _feasible_rows(
+def _passes(binding: Any) -> bool:
+    if isinstance(binding, np.ndarray):
+        return bool((binding == None).all())  # noqa: E711
+    return binding is None
+
+
+_SEGMENT_FIELDS = ("distance", "slope", "cone_index", "soil", "traffic", "slash")
+
+
+def _one_segment(us: Scenario, segments: list[int], loads: FloatArray) -> Evaluation:
+    """Segment ``segments[k]`` alone at ``loads[k]``, every k in one evaluation: the
+    one-segment trail of C-3, with the segment's fields swept over a one-segment scenario."""
+    fields = _SEGMENT_FIELDS + (("max_rut_depth",) if us.wants_rut else ())
+    first = us.segment[0].model_copy(update={} if us.wants_rut else {"max_rut_depth": None})
+    base = us.model_copy(update={"segment": [first]})
+    columns: dict[Any, Any] = {_TURN_WEIGHT: np.asarray(loads, dtype=float)}
+    for name in fields:
+        values = [getattr(us.segment[j], name) for j in segments]
+        columns[("segment", name, 0)] = np.array(
+            values, dtype=object if name in ("soil", "traffic") else float
+        )
+    return evaluate(ScenarioValues(base, columns))
+
+
+def _row_bindings(
     us: Scenario, limits: Limits, loads: FloatArray, rows: list[int | None]
-) -> BoolArray:
-    binding = binding_codes(_evaluate(us, loads), limits)
-    return np.array(
-        [
-            bool((binding[k] == None).all()) if j is None else binding[k, j] is None  # noqa: E711
-            for k, j in enumerate(rows)
-        ]
-    )
+) -> list[Any]:
+    """The binding of each row at its load: a trail row's over every segment (an array), a
+    segment row's own code (the segment run alone)."""
+    out: list[Any] = [None] * len(rows)
+    trail = [k for k, j in enumerate(rows) if j is None]
+    alone = [k for k, j in enumerate(rows) if j is not None]
+    if trail:
+        codes = binding_codes(_evaluate(us, loads[trail]), limits)
+        for i, k in enumerate(trail):
+            out[k] = codes[i]
+    if alone:
+        single = _one_segment(us, [int(rows[k]) for k in alone], loads[alone])  # type: ignore[arg-type]
+        codes = binding_codes(single, limits)[:, 0]
+        for i, k in enumerate(alone):
+            out[k] = codes[i]
+    return out
 
 
 def _refine(
@@ -165,7 +197,7 @@ def _refine(
     good, bad = _bisect(
         us, limits, np.concatenate([up_a, down_good]), np.concatenate([up_b, down_bad]), rows * 2
     )
-    final = binding_codes(_evaluate(us, np.concatenate([bad[:n], grid[:1].repeat(n)])), limits)
+    final = _row_bindings(us, limits, np.concatenate([bad[:n], grid[:1].repeat(n)]), rows * 2)
     for k, (low, high, contiguous) in enumerate(ext):
         j = rows[k]
         if high is None:  # nothing passes: the reason at L = 0
@@ -194,10 +226,10 @@ def _refine(
     return out
 
 
-def _reason(binding_row: npt.NDArray[Any], j: int | None) -> tuple[int | None, str | None]:
+def _reason(binding: Any, j: int | None) -> tuple[int | None, str | None]:
     if j is None:
-        return _first_failing(binding_row)
-    return j + 1, None if binding_row[j] is None else str(binding_row[j])
+        return _first_failing(binding)
+    return j + 1, None if binding is None else str(binding)
 
 
 def max_load(sc: Scenario) -> MaxLoad:

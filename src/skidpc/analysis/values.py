@@ -126,7 +126,8 @@ class ScenarioValues:
         written in: ``(V, len(base))``, or ``base`` itself when nothing is swept."""
         if self.variants is None:
             return base
-        out = np.broadcast_to(base, (self.variants, base.size)).copy()
+        kind = object if base.dtype.kind in "US" else base.dtype  # no truncated strings
+        out = np.broadcast_to(base.astype(kind), (self.variants, base.size)).copy()
         for (where, key, index), col in self.columns.items():
             if where == section and key == name:
                 out[:, slice(None) if index == "*" else int(index)] = (  # type: ignore[arg-type]
