@@ -90,3 +90,29 @@ def test_no_max_load_table_no_search_and_empty_table_searches() -> None:
     sc = skidpc.load(EXT / "maxload_noncontiguous_skidder_us.toml")
     assert skidpc.run(sc).max_load is not None
     assert skidpc.run(skidpc.load(EXAMPLES / "cable_skidder.toml")).max_load is None
+
+
+@settings(max_examples=15, deadline=None)
+@given(
+    slopes=st.lists(st.floats(-30, 25), min_size=1, max_size=3),
+    cone=st.floats(70, 250),
+)
+def test_reported_maximum_is_feasible_and_two_pounds_more_is_not(
+    slopes: list[float], cone: float
+) -> None:
+    # C-3 on random trails: the maximum passes every segment; 2 lb more fails one (unless
+    # the search stopped at its cap, 3 × the machine's weight).
+    from skidpc.analysis.maxload import Limits, binding_codes, max_load
+
+    base = skidpc.load(EXAMPLES / "cable_skidder.toml").to_us()
+    segments = [base.segment[0].model_copy(update={"slope": g, "cone_index": cone}) for g in slopes]
+    us = base.model_copy(update={"segment": segments})
+    found = max_load(us)
+    if found.turn_weight is None:
+        return
+    loads = np.array([found.turn_weight, found.turn_weight + 2.0])
+    ev = evaluate(ScenarioValues(us, {("operation", "turn_weight", None): loads}))
+    binding = binding_codes(ev, Limits.of(us))
+    assert all(b is None for b in binding[0])
+    if found.binding != "search_limit":
+        assert any(b is not None for b in binding[1])
