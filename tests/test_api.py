@@ -21,7 +21,7 @@ from skidpc.analysis.tracked import analyze_tracked
 from skidpc.analysis.wheeled import analyze_wheeled
 from skidpc.api import SUMMARY_FIELDS
 
-from .conftest import EXAMPLES
+from .conftest import CASES, EXAMPLES
 
 VARIANTS = 200
 
@@ -77,10 +77,33 @@ def _same(a: Any, b: Any) -> bool:
     return bool(a == b or abs(a - b) <= 1e-12 * max(abs(a), abs(b)))
 
 
-@pytest.mark.parametrize("example", sorted(EXAMPLE_FIELDS))
+#: Part C cases (cases/ext) and fields to vary: braking, bogie tracks with Brixius, rigid log.
+EXT_FIELDS: dict[str, dict[str, tuple[float, float]]] = {
+    "brake_limits_skidder_us.toml": {
+        "operation.turn_weight": (0.0, 20000.0),
+        "operation.stopping_distance": (2.0, 40.0),
+        "vehicle.brakes.brake_power": (10.0, 120.0),
+        "segment[*].slope": (-40.0, 20.0),
+    },
+    "bogie_tracks_clambunk_us.toml": {
+        "operation.turn_weight": (5000.0, 60000.0),
+        "vehicle.bogie_tracks.contact_length": (20.0, 120.0),
+        "segment[*].cone_index": (30.0, 250.0),
+    },
+    "rigid_log_lifts_off_us.toml": {
+        "operation.turn_weight": (0.0, 15000.0),
+        "operation.hold_distance": (0.0, 6.0),
+        "segment[*].slope": (-40.0, 80.0),
+    },
+}
+
+
+@pytest.mark.parametrize("example", sorted(EXAMPLE_FIELDS) + sorted(EXT_FIELDS))
 def test_sweep_equals_run_of_each_variant(example: str) -> None:
-    sc = skidpc.load(EXAMPLES / example)
-    variations = _draw(sc, EXAMPLE_FIELDS[example], seed=len(example))
+    ext = example in EXT_FIELDS
+    sc = skidpc.load(CASES / "ext" / example if ext else EXAMPLES / example)
+    fields = EXT_FIELDS[example] if ext else EXAMPLE_FIELDS[example]
+    variations = _draw(sc, fields, seed=len(example))
     table = skidpc.sweep(sc, variations)
     assert len(table) == VARIANTS
     outcomes = set()
