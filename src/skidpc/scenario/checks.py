@@ -11,6 +11,8 @@ from __future__ import annotations
 import math
 from typing import TYPE_CHECKING
 
+import numpy as np
+
 from ..units import input_from_us
 from . import rules
 from .extensions import WHEELED_MAX_LOAD_FIELDS, WHEELED_OPERATION_FIELDS
@@ -83,6 +85,9 @@ def _rigid_log(sc: Scenario) -> str | None:
             f"operation.log_length = {op.log_length!r}: too large, it overflows once "
             "converted to feet"
         )
+    with np.errstate(all="ignore"):
+        if rules.rigid_log_valid(*terms):  # the analysis's rule decides; below, the words
+            return None
     unit = "ft" if sc.units == "us" else "m"
 
     def shown(feet: float) -> str:
@@ -107,7 +112,7 @@ def _rigid_log(sc: Scenario) -> str | None:
             f"operation.log_cg_distance = {op.log_cg_distance!r}: must be less than "
             f"log_length ({op.log_length!r}) with the rigid log model"
         )
-    return None
+    return f"operation.log_length = {op.log_length!r}: the rigid log model is not defined"
 
 
 def rigid_terms(sc: Scenario) -> tuple[float, float, float, float]:

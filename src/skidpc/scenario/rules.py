@@ -14,6 +14,9 @@ import numpy as np
 import numpy.typing as npt
 
 from ..models.logforces import arch_geometry_valid, arch_span, hook_height
+from ..models.rigid_log import default_log_cg_distance as _default_log_cg_distance
+from ..models.rigid_log import hold_point_height
+from ..models.rigid_log import rigid_log_valid as _rigid_log_valid
 from ..units import UnitSystem, input_from_us, input_to_us
 
 BoolArray = npt.NDArray[np.bool_]
@@ -109,8 +112,6 @@ DEFAULT_MAX_SLIP = 0.55  # C-3
 HIGHEST_MAX_SLIP = 0.55
 LOWEST_MAX_SLIP = {"ashmore": 0.0911, "brixius": 0.002, "wismer_luth": 0.002}
 LOWEST_MAX_SLIP_TRACKED = 0.002
-#: The default centre of gravity of a rigid log: 0.4·l3·T8 from the held end (C-4).
-CG_FRACTION = 0.4
 
 
 def lowest_max_slip(traction: Any, *, tracked: bool) -> Any:
@@ -132,11 +133,12 @@ def max_slip_ok(max_slip: Any, traction: Any, *, tracked: bool) -> BoolArray:
 
 
 def default_log_cg_distance(log_length: Any, butt_first: Any) -> Any:
-    """c = 0.4·l3·T8, T8 = 1 butt first and 1.5 top first (C-4), in log_length's unit."""
-    t8 = np.where(np.asarray(butt_first), 1.0, 1.5)
-    return (CG_FRACTION * np.asarray(log_length) * t8)[()]
+    """c = 0.4·l3·T8, T8 = 1 butt first and 1.5 top first (C-4), in log_length's unit:
+    :func:`skidpc.models.rigid_log.default_log_cg_distance`, the analysis's own."""
+    return _default_log_cg_distance(log_length, butt_first)[()]
 
 
+# The three parts of :func:`rigid_log_valid`, for the message of a refused geometry.
 def rigid_log_rests(hold_height: Any, log_length: Any, hold_distance: Any) -> BoolArray:
     """``H < l3 − g``: the far end of a rigid log reaches the ground (C-4) [ft].
 
@@ -160,15 +162,12 @@ def rigid_log_cg_on_log(cg_distance: Any, log_length: Any) -> BoolArray:
 def rigid_log_valid(hold_height: Any, log_length: Any, hold_distance: Any, cg_distance: Any) -> Any:
     """All three C-4 rules of the rigid log, US units (H, l3, g, c in ft).
 
-    The analysis and the validation call this one function: with
-    ``H = hitch_height/12``, ``g = hold_distance`` (0 if absent) and ``c`` the given
-    log_cg_distance or :func:`default_log_cg_distance`.
+    The one rule is :func:`skidpc.models.rigid_log.rigid_log_valid`, shared with the
+    analysis: ``H < l3 − g``, ``g < c < l3`` with ``H = hitch_height/12``,
+    ``g = hold_distance`` (0 if absent) and ``c`` the given log_cg_distance or
+    :func:`default_log_cg_distance`.
     """
-    return (
-        rigid_log_rests(hold_height, log_length, hold_distance)
-        & rigid_log_cg_beyond_hold(cg_distance, hold_distance)
-        & rigid_log_cg_on_log(cg_distance, log_length)
-    )
+    return _rigid_log_valid(hold_height, log_length, hold_distance, cg_distance)
 
 
 def rigid_log_terms(
@@ -184,7 +183,7 @@ def rigid_log_terms(
     H = hitch_height/12 ft, g = hold_distance or 0, c = log_cg_distance or 0.4·l3·T8.
     """
     with np.errstate(all="ignore"):  # a length that overflows once in feet: refused
-        H = input_to_us(hitch_height, "machine_length", units) / 12.0
+        H = hold_point_height(input_to_us(hitch_height, "machine_length", units))[()]
         l3 = input_to_us(log_length, "trail_length", units)
         g = 0.0 if hold_distance is None else input_to_us(hold_distance, "trail_length", units)
         if log_cg_distance is None:
