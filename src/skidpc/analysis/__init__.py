@@ -33,13 +33,18 @@ def run(scenario: Scenario, units: UnitSystem | None = None) -> RunResult:
 
     With a ``[max_load]`` table the result carries the maximum load for the conditions
     (extensions.md C-3, :func:`.maxload.max_load`)."""
-    us = scenario.to_us()
-    result = result_of(evaluate(ScenarioValues(us)))
+    return _result(scenario.to_us(), evaluate_scenario(scenario)).in_units(units or scenario.units)
+
+
+def _result(us: Scenario, ev: Evaluation) -> RunResult:
+    """The typed result (US units) of a scenario's evaluation, with the maximum load when
+    the scenario has a ``[max_load]`` table."""
+    result = result_of(ev)
     if us.wants_max_load:
         from .maxload import max_load
 
         result = result.model_copy(update={"max_load": max_load(us)})
-    return result.in_units(units or scenario.units)
+    return result
 
 
 def pass_ruts(scenario: Scenario) -> tuple[RunResult, npt.NDArray[np.float64] | None]:
@@ -47,7 +52,7 @@ def pass_ruts(scenario: Scenario) -> tuple[RunResult, npt.NDArray[np.float64] | 
     round trip per segment [in], shape (segments, passes): wheeled, 4 or 6 wheel passes;
     tracked, unloaded and loaded."""
     ev = evaluate_scenario(scenario)
-    result = result_of(ev)
+    result = _result(ev.values.scenario, ev)
     if result.rut is None:
         return result, None
     return result, ev.model.pass_ruts(ev.values, ev.segments)[0]
