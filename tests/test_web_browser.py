@@ -550,3 +550,134 @@ def test_keyboard_only(page: Any) -> None:
     move.focus()
     page.keyboard.press("Enter")
     assert field(page, "segment[1].distance").input_value() == "500"
+
+
+# ---------------------------------------------------------------------------- Part C (extensions.md)
+MAXLOAD_CASE = (
+    Path(__file__).resolve().parent / "cases" / "ext" / "maxload_rear_brakes_skidder_us.toml"
+)
+
+
+def test_brixius_and_a_stopping_distance_show_the_speed_limit(page: Any, api: httpx.Client) -> None:
+    # the allowed values come from the schema, after a "default" that leaves the field out
+    schema = api.get("/api/schema").json()
+    allowed = schema["$defs"]["ModelOptions"]["properties"]["traction"]["anyOf"][0]["enum"]
+    options = page.eval_on_selector_all(
+        '[id="f-model.traction"] option', "os => os.map(o => o.value)"
+    )
+    assert options == ["", *allowed]
+    assert field(page, "operation.stopping_distance").input_value() == ""  # optional: empty
+    assert page.locator("#grid tbody th:text-is('Speed limit (loaded)')").count() == 0
+    page.select_option('[id="f-model.traction"]', "brixius")
+    set_value(page, "operation.stopping_distance", 15)
+    run(page)
+    scenario = copy.deepcopy(EXAMPLE)
+    scenario["model"] = {"traction": "brixius"}
+    scenario["operation"]["stopping_distance"] = 15
+    result = api.post("/api/run", json=scenario).json()
+    names = {"power": "power", "max_speed": "speed cap", "stopping_distance": "stopping distance"}
+    for seg in result["segments"]:
+        for direction in ("loaded", "unloaded"):
+            d = seg[direction]
+            shown = grid_cell(page, f"Speed limit ({direction})", seg["index"])
+            assert shown == names.get(d["speed_limit"], d["speed_limit"])
+            shown = grid_cell(page, f"Stopping speed ({direction})", seg["index"])
+            assert shown == f"{d['stopping_speed']:,.4f}"
+    assert grid_cell(page, "Speed limit (loaded)", 1) == "stopping distance"
+    unit = page.locator("#grid tr", has=page.locator("th:text-is('Stopping speed (loaded)')"))
+    assert unit.locator("td.unit").inner_text() == "mph"
+    assert page.js_errors == []
+
+
+def test_the_largest_load_panel(page: Any, api: httpx.Client) -> None:
+    page.set_input_files("#open-file", str(MAXLOAD_CASE))
+    page.wait_for_function("document.getElementById('f-vehicle.brakes.braked').value === 'rear'")
+    assert field(page, "vehicle.tires.front_rated_load").input_value() == "14000"
+    wait_valid(page)
+    page.click("#maxload-run")
+    page.wait_for_selector("#maxload-value")
+    assert page.locator("#maxload-value").inner_text() == "22,259 lb"
+    out = page.locator("#maxload-out").inner_text()
+    assert "tire_load_exceeded" in out and "at segment 2" in out
+    assert "9,909 lb" in out  # the minimum turn weight (rear-only brakes need a load)
+    rows = page.locator("#maxload-table tbody tr")
+    assert rows.count() == 2
+    assert rows.nth(0).locator("td").nth(0).inner_text() == "32,177"
+    assert rows.nth(1).locator("td").nth(0).inner_text() == "22,259"
+    # an edit makes it stale; "use" sets the turn weight to the maximum
+    page.click("#maxload-use")
+    shown = float(field(page, "operation.turn_weight").input_value())
+    assert shown == pytest.approx(22259.375, rel=1e-5)
+    assert page.locator("#maxload-stale").is_visible()
+    assert page.js_errors == []
+
+
+def test_a_load_failure_offers_the_largest_passing_load(page: Any, api: httpx.Client) -> None:
+    set_value(page, "operation.turn_weight", 20000)
+    run(page)
+    scenario = copy.deepcopy(EXAMPLE)
+    scenario["operation"]["turn_weight"] = 20000
+    error = next(d for d in api.post("/api/run", json=scenario).json()["diagnostics"])
+    assert error["code"] == "tire_load_exceeded"
+    seg = error["segment"]
+    best = api.post("/api/maxload", json=scenario).json()["segments"][seg - 1]["turn_weight"]
+    offer = page.locator(f'[id="offer-segment[{seg}]"]')
+    page.wait_for_function(
+        "id => document.getElementById(id).textContent.startsWith('Largest passing load')",
+        arg=f"offer-segment[{seg}]",
+    )
+    assert f"Largest passing load for segment {seg}: {best:,.0f} lb" in offer.inner_text()
+
+
+def test_fields_follow_the_vehicle_kind(page: Any) -> None:
+    # a skidder: brakes, traction model and braking; no bogie tracks
+    assert field(page, "vehicle.brakes.braked").count() == 1
+    assert field(page, "vehicle.bogie_tracks.width").count() == 0
+    assert field(page, "model.traction").count() == 1
+    assert field(page, "vehicle.brakes.braked").input_value() == ""  # optional: default
+    page.select_option('[id="f-vehicle.kind"]', "forwarder")
+    page.wait_for_selector('[id="f-vehicle.bogie_tracks.width"]')
+    assert field(page, "vehicle.bogie_tracks.contact_length").input_value() == ""
+    # one of the two: the problem is shown at the other's path
+    set_value(page, "vehicle.bogie_tracks.width", 30)
+    page.wait_for_function(
+        "document.getElementById('f-vehicle.bogie_tracks.contact_length')"
+        ".getAttribute('aria-invalid') === 'true'"
+    )
+    set_value(page, "vehicle.bogie_tracks.contact_length", 75)
+    wait_valid(page)
+    page.select_option('[id="f-vehicle.kind"]', "clambunk_skidder")
+    page.wait_for_selector('[id="f-vehicle.bogie_tracks.width"]')
+    page.select_option('[id="f-vehicle.kind"]', "rubber_tired_skidder")
+    page.wait_for_function("!document.getElementById('f-vehicle.bogie_tracks.width')")
+    wait_valid(page)  # the tracks are kept aside, not sent
+    page.select_option('[id="f-vehicle.kind"]', "forwarder")
+    page.wait_for_selector('[id="f-vehicle.bogie_tracks.width"]')
+    assert field(page, "vehicle.bogie_tracks.width").input_value() == "30"
+    # a crawler: no brakes, no traction model, no braking, no bogie tracks
+    set_value(page, "operation.stopping_distance", 20)
+    page.select_option('[id="f-vehicle.kind"]', "tracked_skidder")
+    page.wait_for_selector("#gears")
+    for path in (
+        "vehicle.brakes.braked",
+        "vehicle.bogie_tracks.width",
+        "model.traction",
+        "operation.stopping_distance",
+        "max_load.max_front_axle_load",
+    ):
+        assert field(page, path).count() == 0, path
+    assert field(page, "model.log").count() == 1
+    assert field(page, "max_load.max_slip").count() == 1
+    wait_valid(page)
+    assert page.js_errors == []
+
+
+def test_max_load_settings_are_validated_at_their_path(page: Any) -> None:
+    set_value(page, "max_load.max_slip", 0.9)
+    page.wait_for_function(
+        "document.getElementById('f-max_load.max_slip').getAttribute('aria-invalid') === 'true'"
+    )
+    assert "0.55" in page.locator('[id="m-max_load.max_slip"]').inner_text()
+    assert page.locator("#maxload-run").is_disabled()
+    set_value(page, "max_load.max_slip", "")
+    wait_valid(page)

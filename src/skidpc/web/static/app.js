@@ -19,6 +19,26 @@
   const fieldUnit = (section, key, units) => kindLabel(UNITS.fields[`${section}.${key}`], units);
   const unitOf = (spec, units) => fieldUnit(spec.section, spec.key, units);
 
+  // ------------------------------------------------------------------ the schema (from the server)
+  // GET /api/schema: the allowed values of the Part C selects and which vehicle kinds take
+  // which tables ([vehicle.brakes], [vehicle.bogie_tracks]).
+  let SCHEMA = null;
+  function schemaProperty(def, prop) {
+    const d = SCHEMA && SCHEMA.$defs && SCHEMA.$defs[def];
+    return d && d.properties ? d.properties[prop] : undefined;
+  }
+  function schemaChoices(def, prop) {
+    const p = schemaProperty(def, prop) || {};
+    const withEnum = p.enum ? p : (p.anyOf || []).find((a) => Array.isArray(a.enum)) || {};
+    return { values: withEnum.enum || [], fallback: p.default };
+  }
+  function kindTakes(kind, table) {
+    const mapping = SCHEMA && SCHEMA.properties && SCHEMA.properties.vehicle && SCHEMA.properties.vehicle.discriminator;
+    const ref = mapping && mapping.mapping && mapping.mapping[kind];
+    if (!ref) return false;
+    return schemaProperty(ref.split("/").pop(), table) !== undefined;
+  }
+
   // ------------------------------------------------------------------ field specs (scenario.py)
   // type: num (default) | int | bool | select | text ; opt: may be left empty (default used).
   // section: the scenario table the field belongs to (its unit is looked up by section.key).
@@ -28,6 +48,10 @@
   const FG = fieldsOf("gears");
   const FO = fieldsOf("operation");
   const FS = fieldsOf("segment");
+  const FB = fieldsOf("brakes");
+  const FK = fieldsOf("bogie_tracks");
+  const FM = fieldsOf("model");
+  const FX = fieldsOf("max_load");
   const VEHICLE_COMMON = [
     F("weight", "Empty machine weight"),
     F("engine_power", "Engine (flywheel) power"),
@@ -54,7 +78,73 @@
     FT("ply_rating", "Ply rating"),
     FT("front_inflation", "Front inflation pressure"),
     FT("rear_inflation", "Rear inflation pressure"),
+    FT("front_rated_load", "Rated load per front tire", { opt: true, hint: "the maker's published rating; empty: the seed's formula" }),
+    FT("rear_rated_load", "Rated load per rear tire", { opt: true, hint: "the maker's published rating; empty: the seed's formula" }),
+    FT("deflection_ratio", "Tire deflection ratio (deflection / section height)", {
+      opt: true,
+      hint: "used by the Brixius traction model and bogie tracks; empty: 0.20",
+    }),
   ];
+  // Part C tables (extensions.md). Selects with `choices: [schema definition, property]`
+  // take their allowed values from /api/schema; `wheeled`: not for a tracked machine.
+  const BRAKES = [
+    FB("braked", "Braked axles", { type: "select", choices: ["Brakes", "braked"] }),
+    FB("adhesion", "Braking adhesion coefficient", { opt: true, hint: "empty: the soil's traction limit at full slip" }),
+    FB("brake_power", "Brake and retarder power", { opt: true, hint: "absorbed continuously; gives the brake-capacity speed" }),
+  ];
+  const BOGIE_TRACKS = [
+    FK("width", "Track width", { opt: true, placeholder: "none" }),
+    FK("contact_length", "Track length on the ground under one bogie", { opt: true, placeholder: "none" }),
+  ];
+  const MODEL = [
+    FM("traction", "Traction equations", { type: "select", choices: ["ModelOptions", "traction"], implied: "ashmore", wheeled: true }),
+    FM("log", "Log model", { type: "select", choices: ["ModelOptions", "log"] }),
+  ];
+  const OPERATION_BRAKING = [
+    FO("stopping_distance", "Stopping distance", { opt: true, wheeled: true, placeholder: "none", hint: "given: the braking analysis runs" }),
+    FO("reaction_time", "Reaction time", { opt: true, wheeled: true, hint: "empty: 1.5" }),
+  ];
+  const OPERATION_RIGID = [
+    FO("hold_distance", "Hold point from the log's held end", { opt: true, hint: "rigid log model: 0 for a choker, more for a grapple; empty: 0" }),
+    FO("log_cg_distance", "Log centre of gravity from the held end", { opt: true, hint: "rigid log model; empty: 0.4 × log length butt first, 0.6 top first" }),
+  ];
+  const MAX_LOAD = [
+    FX("max_slip", "Largest acceptable slip", { opt: true, hint: "a fraction, loaded and unloaded; empty: 0.55" }),
+    FX("required_trips", "Round trips each segment must carry", { type: "int", opt: true, hint: "before the rut limit; needs a max rut depth on every segment" }),
+    FX("max_rear_front_ratio", "Largest rear / front axle load ratio", { opt: true, wheeled: true, hint: "loaded" }),
+    FX("max_front_axle_load", "Largest front axle load", { opt: true, wheeled: true }),
+    FX("max_rear_axle_load", "Largest rear axle (bogie) load", { opt: true, wheeled: true }),
+  ];
+  // How the page names the allowed values the schema gives (a value not named here is
+  // shown as it is).
+  const CHOICE_NAMES = {
+    ashmore: "Ashmore (SkidPC 2000)",
+    brixius: "Brixius 1987",
+    wismer_luth: "Wismer and Luth 1974",
+    whole_tree: "whole tree (arch / no arch, SkidPC 2000)",
+    rigid: "rigid log held at one point",
+    all: "all axles",
+    rear: "rear axle only",
+    front: "front axle only",
+  };
+  // Tables that are left out of the scenario when none of their fields is given.
+  const OPTIONAL_TABLES = ["vehicle.brakes", "vehicle.bogie_tracks", "model", "max_load"];
+  // Error codes of a run that fails on its load: the diagnostic offers the largest load
+  // that passes on that segment (the maximum-load search).
+  const LOAD_ERRORS = new Set([
+    "tire_load_exceeded",
+    "load_exceeds_capacity",
+    "instability_front_tires",
+    "instability_rear_tires",
+    "insufficient_power",
+    "insufficient_power_lowest_gear",
+    "insufficient_power_breakout",
+    "breakout_exceeds_traction",
+    "tractive_effort_exceeded",
+    "cannot_hold_on_grade",
+    "insufficient_traction",
+    "log_lifts_off",
+  ]);
   const TRACKED = [
     F("track_length", "Track length on the ground"),
     F("track_width", "Track (shoe) width"),
@@ -295,23 +385,35 @@
         <label for="${esc(id)}">${esc(spec.label)}</label>${hint}<p class="msg" id="m-${esc(path)}"></p></div>`;
     }
     if (spec.type === "select") {
-      const opts = spec.options
+      const opts = selectOptions(spec)
         .map(([v, l]) => `<option value="${esc(v)}"${(value ?? "") === v ? " selected" : ""}>${esc(l)}</option>`)
         .join("");
       control = `<select id="${esc(id)}" data-path="${esc(path)}" data-type="select" aria-describedby="${described}">${opts}</select>`;
     } else {
       const step = spec.type === "int" ? "1" : "any";
-      control = `<input type="number" inputmode="decimal" step="${step}" id="${esc(id)}" data-path="${esc(path)}" data-type="${spec.type || "num"}" data-opt="${spec.opt ? 1 : 0}" value="${esc(fmtInput(value))}" aria-describedby="${described}"${spec.opt ? ' placeholder="default"' : ""}>`;
+      control = `<input type="number" inputmode="decimal" step="${step}" id="${esc(id)}" data-path="${esc(path)}" data-type="${spec.type || "num"}" data-opt="${spec.opt ? 1 : 0}" value="${esc(fmtInput(value))}" aria-describedby="${described}"${spec.opt ? ` placeholder="${esc(spec.placeholder || "default")}"` : ""}>`;
     }
     return `<div class="field"><label for="${esc(id)}">${esc(spec.label)}${unit ? ` <span class="u">(${esc(unit)})</span>` : ""}</label>
       <div class="with-unit">${control}<span class="u" aria-hidden="true">${esc(unit)}</span></div>${hint}
       <p class="msg" id="m-${esc(path)}"></p></div>`;
   }
-  function groupHtml(title, specs, prefix, obj, u, groupPath) {
+  // A select's options: its own, or the schema's allowed values after a "default" choice
+  // that leaves the field out.
+  function selectOptions(spec) {
+    if (spec.options) return spec.options;
+    const { values, fallback } = schemaChoices(...spec.choices);
+    const dflt = spec.implied ?? fallback;
+    const name = (v) => CHOICE_NAMES[v] || v;
+    return [["", dflt ? `default (${name(dflt)})` : "default"], ...values.map((v) => [v, name(v)])];
+  }
+  function groupHtml(title, specs, prefix, obj, u, groupPath, note) {
     const fields = specs.map((s) => fieldHtml(s, `${prefix}.${s.key}`, obj ? obj[s.key] : undefined, u)).join("");
-    return `<fieldset class="group"><legend>${esc(title)}</legend>
+    const hint = note ? `<p class="hint">${esc(note)}</p>` : "";
+    return `<fieldset class="group" id="g-${esc(groupPath || prefix)}"><legend>${esc(title)}</legend>${hint}
       <p class="msg group-msg" id="m-${esc(groupPath || prefix)}"></p><div class="fields">${fields}</div></fieldset>`;
   }
+  // The fields of a list that apply to a vehicle kind (tracked machines take no `wheeled` field).
+  const applying = (specs, kind) => specs.filter((s) => !s.wheeled || family(kind) === "wheeled");
 
   function renderVehicle() {
     const v = state.scenario.vehicle || {};
@@ -326,6 +428,12 @@
     if (family(v.kind) === "wheeled") {
       html += groupHtml("Wheels", WHEELED, "vehicle", v, u, "vehicle.wheels");
       html += groupHtml("Tires", TIRES, "vehicle.tires", v.tires || {}, u);
+      if (kindTakes(v.kind, "brakes")) {
+        html += groupHtml("Brakes", BRAKES, "vehicle.brakes", v.brakes, u, "vehicle.brakes", "The braking analysis runs when the operation gives a stopping distance.");
+      }
+      if (kindTakes(v.kind, "bogie_tracks")) {
+        html += groupHtml("Bogie tracks", BOGIE_TRACKS, "vehicle.bogie_tracks", v.bogie_tracks, u, "vehicle.bogie_tracks", "A track over each side's bogie; leave both empty for bare tires.");
+      }
     } else {
       html += groupHtml("Track", TRACKED, "vehicle", v, u, "vehicle.track");
       html += gearsHtml(v.gears || [], u);
@@ -357,9 +465,33 @@ ${GEAR_COLS.map((c) => `<th scope="col">${esc(c.label)} <span class="u">${esc(un
       <div class="row-actions"><button type="button" id="add-gear"${gears.length >= 6 ? " disabled" : ""}>Add gear</button></div></fieldset>`;
   }
   function renderOperation() {
-    $("operation-fields").innerHTML = `<div class="fields">${OPERATION.map((s) =>
-      fieldHtml(s, `operation.${s.key}`, (state.scenario.operation || {})[s.key], units()),
-    ).join("")}</div>`;
+    const op = state.scenario.operation || {};
+    const u = units();
+    const kind = state.scenario.vehicle.kind;
+    let html = `<div class="fields">${OPERATION.map((s) => fieldHtml(s, `operation.${s.key}`, op[s.key], u)).join("")}</div>`;
+    const braking = applying(OPERATION_BRAKING, kind);
+    if (braking.length) html += groupHtml("Braking", braking, "operation", op, u, "operation.braking", "Give a stopping distance to check the brakes and limit the speed to what stops in time.");
+    html += groupHtml("Rigid log (hold point)", OPERATION_RIGID, "operation", op, u, "operation.rigid", "Used with the rigid log model (Model above).");
+    $("operation-fields").innerHTML = html;
+  }
+  function renderModel() {
+    const kind = state.scenario.vehicle.kind;
+    $("model-fields").innerHTML = `<div class="fields">${applying(MODEL, kind)
+      .map((s) => fieldHtml(s, `model.${s.key}`, (state.scenario.model || {})[s.key], units()))
+      .join("")}</div>`;
+  }
+  function renderMaxLoadFields() {
+    const kind = state.scenario.vehicle.kind;
+    $("maxload-fields").innerHTML = `<div class="fields">${applying(MAX_LOAD, kind)
+      .map((s) => fieldHtml(s, `max_load.${s.key}`, (state.scenario.max_load || {})[s.key], units()))
+      .join("")}</div>`;
+  }
+  // Everything whose fields depend on the vehicle kind.
+  function renderKindFields() {
+    renderVehicle();
+    renderModel();
+    renderOperation();
+    renderMaxLoadFields();
   }
   function renderProfile() {
     const segs = state.scenario.segment || [];
@@ -452,8 +584,7 @@ ${GEAR_COLS.map((c) => `<th scope="col">${esc(c.label)} <span class="u">${esc(un
   function renderAll() {
     $("f-title").value = state.scenario.title || "";
     $("f-units").value = units();
-    renderVehicle();
-    renderOperation();
+    renderKindFields();
     renderProfile();
     applyErrors();
     renderDiagnosticsInForm();
@@ -488,6 +619,7 @@ ${GEAR_COLS.map((c) => `<th scope="col">${esc(c.label)} <span class="u">${esc(un
     clientErrors.delete(path);
     if (el.type === "number" && el.validity && el.validity.badInput) clientErrors.set(path, "not a number");
     setPath(state.scenario, path, readControl(el));
+    dropEmptyTables(state.scenario);
     if (path.startsWith("vehicle.") && state.machine) {
       state.machineEdited = true;
       renderMachineNote();
@@ -504,6 +636,7 @@ ${GEAR_COLS.map((c) => `<th scope="col">${esc(c.label)} <span class="u">${esc(un
       state.stale = true;
       $("stale").hidden = false;
     }
+    if (maxLoadView) $("maxload-stale").hidden = false;
   }
   function defaultSegment(from) {
     const s = { distance: 100, slope: 0, cone_index: units() === "si" ? 1000 : 150, soil: "fine", traffic: "single", slash: 0 };
@@ -677,30 +810,68 @@ ${GEAR_COLS.map((c) => `<th scope="col">${esc(c.label)} <span class="u">${esc(un
     if (family(kind) === family(old)) {
       v.kind = kind;
       if (!catalogue.some((m) => m.name === state.machine && m.kind === kind)) state.machine = "";
-      renderVehicle();
-      applyErrors();
-      changed();
-      return;
+      return kindChanged(kind);
     }
     const stash = state.stash[family(kind)];
     if (stash && stash.units === units()) {
       state.scenario.vehicle = { ...clone(stash.vehicle), kind };
       state.machine = catalogue.some((m) => m.name === stash.machine && m.kind === kind) ? stash.machine : "";
-      renderVehicle();
-      applyErrors();
-      changed();
-      return;
+      return kindChanged(kind);
     }
     const first = catalogue.find((m) => m.kind === kind);
-    if (first && (await loadMachine(first.name))) return;
+    if (first && (await loadMachine(first.name))) return kindChanged(kind);
     const common = {};
     for (const s of VEHICLE_COMMON) if (v[s.key] !== undefined) common[s.key] = v[s.key];
     state.scenario.vehicle =
       family(kind) === "tracked" ? { kind, ...common, track_type: "rigid", gears: [{ speed: 1.5, drawbar_pull: 10000 }] } : { kind, ...common, tires: {} };
     state.machine = "";
-    renderVehicle();
+    kindChanged(kind);
+  }
+  function kindChanged(kind) {
+    fitToKind(kind);
+    renderKindFields();
     applyErrors();
     changed();
+  }
+  // The paths whose presence depends on the vehicle kind: the vehicle's Part C tables and
+  // the wheeled-only fields of [model], [operation] and [max_load].
+  const KIND_PATHS = [
+    "vehicle.brakes",
+    "vehicle.bogie_tracks",
+    ...MODEL.filter((s) => s.wheeled).map((s) => `model.${s.key}`),
+    ...OPERATION_BRAKING.filter((s) => s.wheeled).map((s) => `operation.${s.key}`),
+    ...MAX_LOAD.filter((s) => s.wheeled).map((s) => `max_load.${s.key}`),
+  ];
+  function pathApplies(path, kind) {
+    if (path.startsWith("vehicle.")) return kindTakes(kind, path.split(".")[1]);
+    return family(kind) === "wheeled";
+  }
+  // Takes out what the kind does not take (kept aside, in the page's units) and puts back
+  // what it takes again, so that switching kinds and back loses nothing.
+  function fitToKind(kind) {
+    const sc = state.scenario;
+    const aside = state.stash.extras && state.stash.extras.units === units() ? state.stash.extras : { units: units(), values: {} };
+    state.stash.extras = aside;
+    for (const path of KIND_PATHS) {
+      const value = getPath(sc, path);
+      if (!pathApplies(path, kind)) {
+        if (value !== undefined) aside.values[path] = clone(value);
+        setPath(sc, path, undefined);
+      } else if (value === undefined && aside.values[path] !== undefined) {
+        setPath(sc, path, clone(aside.values[path]));
+        delete aside.values[path];
+      }
+    }
+    dropEmptyTables(sc);
+  }
+  function dropEmptyTables(sc) {
+    for (const path of OPTIONAL_TABLES) {
+      const cut = path.lastIndexOf(".");
+      const parent = cut < 0 ? sc : getPath(sc, path.slice(0, cut));
+      const key = path.slice(cut + 1);
+      const t = parent && parent[key];
+      if (t && typeof t === "object" && !Object.keys(t).length) delete parent[key];
+    }
   }
   async function switchUnits(target) {
     const from = units();
@@ -860,6 +1031,7 @@ ${GEAR_COLS.map((c) => `<th scope="col">${esc(c.label)} <span class="u">${esc(un
   function hideResults() {
     $("results").hidden = true;
     renderDiagnosticsInForm();
+    clearMaxLoad();
   }
   function diagBySegment(result) {
     const m = new Map();
@@ -903,6 +1075,7 @@ ${GEAR_COLS.map((c) => `<th scope="col">${esc(c.label)} <span class="u">${esc(un
         });
         div.append(b);
       }
+      if (d.severity === "error" && d.segment != null && LOAD_ERRORS.has(d.code)) div.append(loadOffer(d.segment, run));
       dbox.append(div);
     }
     if (result.ok) {
@@ -940,6 +1113,20 @@ ${GEAR_COLS.map((c) => `<th scope="col">${esc(c.label)} <span class="u">${esc(un
       html += `<tr><th scope="row">${esc(row.quantity)}</th><td class="unit">${esc(row.unit)}</td>`;
       resultCol(row.values).forEach((v, j) => (html += `<td class="num ${colClass(j)}" data-col="${j + 1}">${esc(fmt(v, row.decimals))}</td>`));
       html += "</tr>";
+    }
+    // the braking analysis (when the scenario gives a stopping distance): the governing
+    // speed limit of each segment and direction, as text, and the braking quantities
+    const braking = report.braking || [];
+    if (braking.length) {
+      html += `</tbody><tbody class="braking"><tr class="group-row"><th scope="rowgroup" colspan="${n + 2}">Braking analysis</th></tr>`;
+      for (const row of braking) {
+        html += `<tr data-quantity="${esc(row.field || "")}"><th scope="row">${esc(row.quantity)}</th><td class="unit">${esc(row.unit)}</td>`;
+        resultCol(row.values).forEach((v, j) => {
+          const text = typeof v === "string";
+          html += `<td class="${text ? "text" : "num"} ${colClass(j)}" data-col="${j + 1}">${esc(text ? v : fmt(v, row.decimals))}</td>`;
+        });
+        html += "</tr>";
+      }
     }
     $("grid").innerHTML = html + "</tbody>";
 
@@ -985,6 +1172,130 @@ ${GEAR_COLS.map((c) => `<th scope="col">${esc(c.label)} <span class="u">${esc(un
     for (const el of document.querySelectorAll(".seg-note")) {
       el.hidden = !el.querySelector(".diag-note").textContent && !el.querySelector(".msg").textContent;
     }
+  }
+
+  // ------------------------------------------------------------------ largest load that passes
+  // POST /api/maxload: the maximum-load search of the library (extensions.md C-3) for a
+  // scenario, in its units. Answers are kept for the last few scenarios asked about, so a
+  // diagnostic's offer and the panel share one search.
+  let maxLoadView = null; // { scenario, data } shown in the panel
+  const maxLoadAnswers = new Map();
+  function maxLoadFor(scenario) {
+    const key = JSON.stringify(scenario);
+    if (!maxLoadAnswers.has(key)) {
+      const pending = api("/api/maxload", scenario).then((r) => {
+        if (!r.ok) maxLoadAnswers.delete(key); // a failure is not kept
+        return r;
+      });
+      maxLoadAnswers.set(key, pending);
+      while (maxLoadAnswers.size > 4) maxLoadAnswers.delete(maxLoadAnswers.keys().next().value);
+    }
+    return maxLoadAnswers.get(key);
+  }
+  const loadText = (v, u) => `${fmt(v, 0)} ${kindLabel("mass", u)}`;
+  const BINDING_NAMES = {
+    search_limit: "the search limit (3 × the machine's weight)",
+    max_slip_exceeded: "slip above the largest acceptable",
+    rear_front_ratio_exceeded: "rear / front axle load ratio above the largest",
+    axle_load_exceeded: "an axle load above its largest",
+    stopping_speed_below_min: "cannot stop in time at the lowest usable speed",
+    rut_trips_short: "fewer round trips than required before the rut limit",
+  };
+  const bindingHtml = (code) =>
+    code ? `<code class="code">${esc(code)}</code>${BINDING_NAMES[code] ? ` (${esc(BINDING_NAMES[code])})` : ""}` : "—";
+  // A load error's offer: the largest load that passes on its segment, searched for in the
+  // background once the run is shown (the run itself never waits for it).
+  function loadOffer(seg, run) {
+    const p = document.createElement("p");
+    p.className = "maxload-offer";
+    p.id = `offer-segment[${seg}]`;
+    p.textContent = `Finding the largest passing load for segment ${seg}…`;
+    maxLoadFor(run.scenario).then((r) => {
+      if (state.lastRun !== run) return;
+      const u = run.scenario.units === "si" ? "si" : "us";
+      if (!r.ok) {
+        const t = problemText(r.data);
+        p.textContent = `The largest passing load could not be found: ${t.detail || t.title}`;
+        return;
+      }
+      const s = (r.data.segments || []).find((x) => x.index === seg);
+      if (!s) p.textContent = "";
+      else if (s.turn_weight == null) {
+        p.innerHTML = `No load passes on segment ${esc(seg)}, even an empty turn: ${bindingHtml(s.binding)}.`;
+      } else {
+        const min = s.min_turn_weight != null ? `, from a smallest load of ${esc(loadText(s.min_turn_weight, u))}` : "";
+        p.innerHTML = `Largest passing load for segment ${esc(seg)}: <strong>${esc(loadText(s.turn_weight, u))}</strong>${min}; above it ${bindingHtml(s.binding)}.`;
+      }
+    });
+    return p;
+  }
+  async function runMaxLoad() {
+    if (validity === "pending") await validateNow();
+    if (validity !== "valid") return;
+    const sc = clone(state.scenario);
+    busy = true;
+    updateButtons();
+    $("maxload-note").textContent = "Searching…";
+    try {
+      const r = await maxLoadFor(sc);
+      if (!r.ok) {
+        showProblem(r.data, "Largest load");
+        if (r.status === 422) setServerErrors(problemText(r.data).errors);
+        $("maxload-note").textContent = "The search failed.";
+        return;
+      }
+      maxLoadView = { scenario: sc, data: r.data };
+      renderMaxLoad();
+      $("maxload-note").textContent = "Search complete.";
+    } finally {
+      busy = false;
+      updateButtons();
+    }
+  }
+  function clearMaxLoad() {
+    maxLoadView = null;
+    $("maxload-out").innerHTML = "";
+    $("maxload-stale").hidden = true;
+    $("maxload-note").textContent = "";
+    $("maxload-section").classList.remove("has-results");
+  }
+  function renderMaxLoad() {
+    const { scenario, data } = maxLoadView;
+    const u = scenario.units === "si" ? "si" : "us";
+    const w = kindLabel("mass", u);
+    const found = data.turn_weight != null;
+    const main = found
+      ? `<p class="maxload-main">Largest turn weight on the whole trail: <strong id="maxload-value">${esc(loadText(data.turn_weight, u))}</strong></p>`
+      : `<p class="maxload-main diag error" id="maxload-value">No turn weight passes on every segment.</p>`;
+    const where = data.segment != null ? ` at segment ${esc(data.segment)}` : "";
+    const facts = [
+      [found ? "Binding constraint" : "Why", `${bindingHtml(data.binding)}${where}`],
+      ["Smallest turn weight that passes", data.min_turn_weight != null ? esc(loadText(data.min_turn_weight, u)) : found ? "none needed: an empty turn passes" : "—"],
+      ["Passing loads contiguous", data.contiguous ? "yes" : "no: some loads between the smallest and the largest fail"],
+    ];
+    const rows = (data.segments || [])
+      .map(
+        (s) => `<tr><th scope="row">${esc(s.index)}</th><td class="num">${esc(fmt(s.turn_weight, 0))}</td><td>${bindingHtml(s.binding)}</td><td class="num">${esc(fmt(s.min_turn_weight, 0))}</td><td>${s.contiguous ? "yes" : "no"}</td></tr>`,
+      )
+      .join("");
+    const use = found ? `<div class="run-bar no-print"><button type="button" id="maxload-use">Use ${esc(loadText(data.turn_weight, u))} as the turn weight</button></div>` : "";
+    $("maxload-out").innerHTML = `${main}<dl class="maxload-facts">${facts.map(([t, d]) => `<div><dt>${esc(t)}</dt><dd>${d}</dd></div>`).join("")}</dl>${use}
+      <h3 id="h-maxload-segments">Each segment on its own</h3>
+      <div class="scroll" role="region" aria-labelledby="h-maxload-segments" tabindex="0"><table id="maxload-table" class="grid">
+      <thead><tr><th scope="col">Segment</th><th scope="col">Largest load (${esc(w)})</th><th scope="col">Binding constraint</th><th scope="col">Smallest load (${esc(w)})</th><th scope="col">Contiguous</th></tr></thead>
+      <tbody>${rows}</tbody></table></div>`;
+    $("maxload-stale").hidden = JSON.stringify(scenario) === JSON.stringify(state.scenario);
+    $("maxload-section").classList.add("has-results");
+    const b = $("maxload-use");
+    if (b)
+      b.addEventListener("click", () => {
+        if ((state.scenario.units === "si" ? "si" : "us") !== u) return;
+        state.scenario.operation.turn_weight = data.turn_weight;
+        renderOperation();
+        applyErrors();
+        changed();
+        status(`Turn weight set to ${loadText(data.turn_weight, u)}.`);
+      });
   }
 
   // ------------------------------------------------------------------ charts
@@ -1107,11 +1418,15 @@ ${GEAR_COLS.map((c) => `<th scope="col">${esc(c.label)} <span class="u">${esc(un
     let specs = VEHICLE_COMMON.map((s) => item(s, v[s.key]));
     if (family(v.kind) === "wheeled") {
       specs = specs.concat(WHEELED.map((s) => item(s, v[s.key])), TIRES.map((s) => item(s, (v.tires || {})[s.key])));
+      if (v.brakes) specs = specs.concat(BRAKES.map((s) => item({ ...s, label: `Brakes: ${s.label.toLowerCase()}` }, v.brakes[s.key])));
+      if (v.bogie_tracks) specs = specs.concat(BOGIE_TRACKS.map((s) => item({ ...s, label: `Bogie tracks: ${s.label.toLowerCase()}` }, v.bogie_tracks[s.key])));
     } else {
       specs = specs.concat(TRACKED.map((s) => item(s, v[s.key])));
       specs.push(`<div><dt>Gears (speed / pull)</dt><dd>${esc((v.gears || []).map((g) => `${GEAR_COLS.map((c) => `${fmtInput(g[c.key])} ${unitOf(c, u)}`.trim()).join(" / ")}`).join("; "))}</dd></div>`);
     }
-    const ops = OPERATION.map((s) => item(s, sc.operation[s.key]));
+    const ops = [...applying(MODEL, v.kind).map((s) => item(s, (sc.model || {})[s.key]))].concat(
+      [...OPERATION, ...applying(OPERATION_BRAKING, v.kind), ...OPERATION_RIGID].map((s) => item(s, sc.operation[s.key])),
+    );
     const machine = catalogue.find((m) => m.name === state.machine);
     $("print-inputs").innerHTML = `<h2>${esc(sc.title || "skidpc scenario")}</h2>
       <p class="caption">${esc(KIND_NAMES[v.kind] || v.kind)}${machine ? " — " + esc(machine.label) : ""}, ${u.toUpperCase()} units</p>
@@ -1248,6 +1563,9 @@ ${GEAR_COLS.map((c) => `<th scope="col">${esc(c.label)} <span class="u">${esc(un
     const form = $("scenario-form");
     form.addEventListener("input", onEdit);
     form.addEventListener("change", onEdit);
+    $("maxload-section").addEventListener("input", onEdit);
+    $("maxload-section").addEventListener("change", onEdit);
+    $("maxload-run").addEventListener("click", runMaxLoad);
     form.addEventListener("submit", (e) => e.preventDefault());
     $("profile-body").addEventListener("click", onProfileClick);
     $("profile-body").addEventListener("paste", onTablePaste);
@@ -1297,9 +1615,11 @@ ${GEAR_COLS.map((c) => `<th scope="col">${esc(c.label)} <span class="u">${esc(un
     });
     window.addEventListener("afterprint", () => resizeCharts(false));
 
-    const [f, v] = await Promise.all([api("/api/fields"), api("/api/vehicles")]);
+    const [f, v, sch] = await Promise.all([api("/api/fields"), api("/api/vehicles"), api("/api/schema")]);
     if (f.ok && f.data && f.data.fields && f.data.labels) UNITS = f.data;
     else showProblem(f.data, "Units");
+    if (sch.ok && sch.data && sch.data.$defs) SCHEMA = sch.data;
+    else showProblem(sch.data, "Schema");
     catalogue = v.ok && Array.isArray(v.data) ? v.data : [];
     if (!v.ok) showProblem(v.data, "Catalogue");
     const saved = loadState();
