@@ -12,6 +12,7 @@ import pytest
 from fastapi.testclient import TestClient
 from typer.testing import CliRunner
 
+import skidpc
 from skidpc.analysis import run, rut_curves
 from skidpc.catalogue import catalogue_json, load_catalogue, resolver
 from skidpc.cli import app as cli
@@ -300,6 +301,7 @@ def test_openapi_documents_the_api(client: TestClient) -> None:
         "/api/schema",
         "/api/export/xlsx",
         "/api/export/toml",
+        "/api/maxload",
     ):
         assert p in paths
 
@@ -318,3 +320,128 @@ def test_streamed_body_size_limit(client: TestClient) -> None:
 
     r = client.post("/api/run", content=chunks(), headers={"content-type": "application/json"})
     assert r.status_code == 413
+
+
+# ---------------------------------------------------------------------------- Part C (extensions.md)
+EXT = CASES / "ext"
+
+
+def test_maxload_is_the_run_max_load(client: TestClient) -> None:
+    raw = load_toml(EXT / "maxload_rear_brakes_skidder_us.toml")
+    r = client.post("/api/maxload", json=raw)
+    assert r.status_code == 200
+    body = r.json()
+    expected = skidpc.run(skidpc.load(raw)).max_load
+    assert expected is not None
+    assert body == expected.model_dump(mode="json")
+    assert body["turn_weight"] == 22259.375 and body["min_turn_weight"] == 9909.375
+    assert body["segment"] == 2 and body["binding"] == "tire_load_exceeded"
+    assert body["contiguous"] is True
+    assert [s["index"] for s in body["segments"]] == [1, 2]
+
+
+def test_maxload_in_si_is_in_kg(client: TestClient) -> None:
+    raw = load_toml(EXT / "maxload_rear_brakes_skidder_si.toml")
+    body = client.post("/api/maxload", json=raw).json()
+    expected = skidpc.run(skidpc.load(raw)).max_load
+    assert expected is not None
+    assert body == expected.model_dump(mode="json")
+    # the search is made in lb whatever the file's units: the same load, in kg
+    assert body["turn_weight"] == pytest.approx(22259.375 * 0.45359237, rel=1e-9)
+    assert body["min_turn_weight"] == pytest.approx(9909.375 * 0.45359237, rel=1e-9)
+    us = load_toml(EXT / "maxload_rear_brakes_skidder_us.toml")
+    in_si = client.post("/api/maxload?units=si", json=us).json()
+    assert in_si["turn_weight"] == pytest.approx(body["turn_weight"], rel=1e-9)
+
+
+def test_maxload_without_a_table_takes_the_defaults(
+    client: TestClient, scenario: dict[str, Any]
+) -> None:
+    assert "max_load" not in scenario
+    body = client.post("/api/maxload", json=scenario).json()
+    expected = skidpc.run(skidpc.load({**scenario, "max_load": {}})).max_load
+    assert expected is not None and body == expected.model_dump(mode="json")
+    assert body["turn_weight"] is not None
+
+
+def test_maxload_refuses_a_bad_setting_with_its_path(
+    client: TestClient, scenario: dict[str, Any]
+) -> None:
+    r = client.post("/api/maxload", json={**scenario, "max_load": {"max_slip": 0.9}})
+    assert r.status_code == 422
+    assert r.headers["content-type"].startswith("application/problem+json")
+    assert any(e.startswith("max_load.max_slip = 0.9") for e in r.json()["errors"])
+    r = client.post("/api/maxload", json={**scenario, "max_load": {"max_slip": "a lot"}})
+    assert r.status_code == 422 and "max_load.max_slip" in r.json()["errors"][0]
+
+
+def test_report_braking_rows(client: TestClient) -> None:
+    raw = load_toml(EXT / "brake_limits_skidder_us.toml")
+    body = client.post("/api/report", json=raw).json()
+    result = body["result"]
+    rows = {r["quantity"]: r for r in body["braking"]}
+    names = {
+        "power": "power",
+        "max_speed": "speed cap",
+        "stopping_distance": "stopping distance",
+        "brake_capacity": "brake capacity",
+    }
+    for direction in ("loaded", "unloaded"):
+        dirs = [s[direction] for s in result["segments"]]
+        limit = rows[f"Speed limit ({direction})"]
+        assert limit["values"] == [names[d["speed_limit"]] for d in dirs]
+        assert limit["unit"] == "" and limit["decimals"] is None
+        stop = rows[f"Stopping speed ({direction})"]
+        assert stop["values"] == [d["stopping_speed"] for d in dirs] and stop["unit"] == "mph"
+        cap = rows[f"Brake-capacity speed ({direction})"]
+        assert cap["values"] == [d["brake_capacity_speed"] for d in dirs]
+        decel = rows[f"Braking deceleration ({direction})"]
+        assert decel["values"] == [d["braking_deceleration"] for d in dirs]
+        assert decel["unit"] == "ft/s²"
+        force = rows[f"Free-rolling force ({direction})"]
+        assert force["values"] == [d["free_rolling_force"] for d in dirs]
+    # the case shows every limit
+    shown = rows["Speed limit (loaded)"]["values"] + rows["Speed limit (unloaded)"]["values"]
+    assert set(shown) == set(names.values())
+    si = client.post("/api/report?units=si", json=raw).json()
+    assert {r["quantity"]: r["unit"] for r in si["braking"]}["Stopping speed (loaded)"] == "km/h"
+
+
+def test_report_without_braking_has_no_braking_rows(
+    client: TestClient, scenario: dict[str, Any]
+) -> None:
+    assert client.post("/api/report", json=scenario).json()["braking"] == []
+
+
+def test_report_carries_max_load_only_with_a_table(
+    client: TestClient, scenario: dict[str, Any]
+) -> None:
+    raw = load_toml(EXT / "maxload_rear_brakes_skidder_us.toml")
+    body = client.post("/api/report", json=raw).json()
+    assert body["result"]["max_load"] == client.post("/api/maxload", json=raw).json()
+    assert "max_load" not in client.post("/api/report", json=scenario).json()["result"]
+
+
+def test_fields_carry_the_part_c_units(client: TestClient) -> None:
+    fields = client.get("/api/fields").json()["fields"]
+    assert fields["tires.front_rated_load"] == "weight"
+    assert fields["brakes.brake_power"] == "power"
+    assert fields["bogie_tracks.contact_length"] == "machine_length"
+    assert fields["operation.stopping_distance"] == "trail_length"
+    assert fields["operation.reaction_time"] == "seconds"
+    assert fields["max_load.max_rear_axle_load"] == "weight"
+
+
+def test_app_functions_are_short() -> None:
+    """The web modules: no function over 80 lines, no module over 600."""
+    import ast
+    from importlib import resources
+
+    for name in ("app.py", "render.py", "middleware.py"):
+        text = (resources.files("skidpc.web") / name).read_text(encoding="utf-8")
+        assert len(text.splitlines()) <= 600, name
+        for node in ast.walk(ast.parse(text)):
+            if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef):
+                assert node.end_lineno is not None
+                length = node.end_lineno - node.lineno + 1
+                assert length <= 80, f"{name}: {node.name} has {length} lines"

@@ -25,6 +25,8 @@ import pytest
 
 from skidpc.web.app import create_app
 
+from .conftest import CASES
+
 CHROMIUM = Path("/usr/bin/chromium")
 CHROMIUM_ARGS = [
     "--headless",
@@ -553,9 +555,7 @@ def test_keyboard_only(page: Any) -> None:
 
 
 # ---------------------------------------------------------------------------- Part C (extensions.md)
-MAXLOAD_CASE = (
-    Path(__file__).resolve().parent / "cases" / "ext" / "maxload_rear_brakes_skidder_us.toml"
-)
+MAXLOAD_CASE = CASES / "ext" / "maxload_rear_brakes_skidder_us.toml"
 
 
 def test_brixius_and_a_stopping_distance_show_the_speed_limit(page: Any, api: httpx.Client) -> None:
@@ -593,7 +593,10 @@ def test_the_largest_load_panel(page: Any, api: httpx.Client) -> None:
     page.set_input_files("#open-file", str(MAXLOAD_CASE))
     page.wait_for_function("document.getElementById('f-vehicle.brakes.braked').value === 'rear'")
     assert field(page, "vehicle.tires.front_rated_load").input_value() == "14000"
-    wait_valid(page)
+    # the file has a [max_load] table: the run carries the search and the panel shows it
+    run(page)
+    assert page.locator("#maxload-value").inner_text() == "22,259 lb"
+    page.evaluate("document.getElementById('maxload-out').innerHTML = ''")
     page.click("#maxload-run")
     page.wait_for_selector("#maxload-value")
     assert page.locator("#maxload-value").inner_text() == "22,259 lb"

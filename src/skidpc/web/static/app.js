@@ -1019,6 +1019,13 @@ ${GEAR_COLS.map((c) => `<th scope="col">${esc(c.label)} <span class="u">${esc(un
       state.lastRun = { scenario: sc, report: r.data };
       state.stale = false;
       saveState();
+      // With a [max_load] table the run carries the search (skidpc.run): shown at once.
+      const found = r.data.result.max_load;
+      if (found) {
+        maxLoadAnswers.set(JSON.stringify(sc), Promise.resolve({ ok: true, status: 200, data: found }));
+        maxLoadView = { scenario: sc, data: found };
+        renderMaxLoad();
+      }
       renderResults();
       const result = r.data.result;
       const err = result.diagnostics.find((d) => d.severity === "error");
