@@ -793,6 +793,11 @@ ${GEAR_COLS.map((c) => `<th scope="col">${esc(c.label)} <span class="u">${esc(un
     }
     const v = clone(r.data.vehicle);
     delete v.preset;
+    // the brakes and bogie tracks set on the page stay when the catalogue gives none
+    const before = state.scenario.vehicle || {};
+    for (const table of ["brakes", "bogie_tracks"]) {
+      if (before[table] && !v[table] && kindTakes(v.kind, table)) v[table] = clone(before[table]);
+    }
     state.scenario.vehicle = v;
     state.machine = name;
     state.machineEdited = false;
