@@ -684,3 +684,21 @@ def test_max_load_settings_are_validated_at_their_path(page: Any) -> None:
     assert page.locator("#maxload-run").is_disabled()
     set_value(page, "max_load.max_slip", "")
     wait_valid(page)
+
+
+def test_part_c_fields_convert_with_the_units(page: Any, api: httpx.Client) -> None:
+    set_value(page, "operation.stopping_distance", 15)
+    set_value(page, "vehicle.brakes.brake_power", 50)
+    set_value(page, "max_load.max_front_axle_load", 20000)
+    wait_valid(page)
+    page.select_option('[id="f-units"]', "si")
+    page.wait_for_function("document.getElementById('f-vehicle.weight').value === '9979.03'")
+    assert field(page, "operation.stopping_distance").input_value() == "4.572"
+    assert float(field(page, "vehicle.brakes.brake_power").input_value()) == pytest.approx(
+        50 * 0.745699872, rel=1e-5
+    )
+    assert float(field(page, "max_load.max_front_axle_load").input_value()) == pytest.approx(
+        20000 * 0.45359237, rel=1e-5
+    )
+    assert page.locator('[id="f-vehicle.brakes.brake_power"] + .u').inner_text() == "kW"
+    wait_valid(page)
