@@ -234,6 +234,45 @@ def _log_forces(a: dict[str, FloatArray], T: FloatArray) -> tuple[FloatArray, ..
     return q, P1, P2, maxtens, lifts_off
 
 
+def _travel(
+    axles: _Axles,
+    demand: FloatArray,
+    other_resistance: tuple[FloatArray, ...],
+    a: dict[str, FloatArray],
+    method: str,
+) -> tuple[traction.SlipSearch, FloatArray, npt.NDArray[np.bool_]]:
+    """One direction's slip search for net traction ``demand`` [lb], its speed from the
+    power and the resistances (rolling at the slip found, then each term of
+    ``other_resistance`` added in order, as the seed's formula does) [ft/min], and C-1's insufficient_traction (the search failed with a non-positive
+    demand, on the new traction models only)."""
+    h1 = a["driveline_efficiency"] / 100.0 * a["engine_power"]
+    start = traction_models.SLIP_SEARCH_START[method]
+    monotone = method != "brixius"  # Brixius's net traction falls past a peak slip
+    search = traction.slip_search(lambda S: axles.pull(S) - demand, demand.size, start, monotone)
+    resistance = axles.rolling_resistance(search.slip)
+    for term in other_resistance:
+        resistance = resistance + term
+    speed = traction.travel_speed(a["workpace"], search.slip, h1, resistance)
+    weak = search.failed & (method != "ashmore") & (demand <= 0)
+    return search, speed, weak
+
+
+def _braked_speeds(
+    a: dict[str, FloatArray], speeds: tuple[FloatArray, FloatArray], b: tuple[Braking, Braking]
+) -> tuple[FloatArray, FloatArray]:
+    """Loaded and unloaded speeds [ft/min]: the governing limit where braking is on."""
+    on = ~np.isnan(a["stopping_distance"])
+    return np.where(on, b[0].speed * MPH, speeds[0]), np.where(on, b[1].speed * MPH, speeds[1])
+
+
+def _rear_contact_stress(a: dict[str, FloatArray], rear_load: FloatArray) -> FloatArray:
+    """Mean contact stress of the rear tires [psi] (A-15), or of the bogie tracks, the
+    side's load over the track's footprint (C-5)."""
+    stress = tires.mean_contact_stress(a["rear_inflation"], a["ply_rating"])
+    footprint = a["track_width"] * a["track_contact_length"]
+    return np.where(np.isnan(a["track_width"]), stress, rear_load * 0.5 / footprint)
+
+
 def wheeled_segments(x: WheeledInputs) -> WheeledSegments:
     """Mobility of wheeled machines over segments, all as arrays (model-notes Part A §2–§3.5,
     with the extensions of extensions.md C-0, C-1, C-2, C-4 and C-5 where their inputs are
@@ -244,13 +283,11 @@ def wheeled_segments(x: WheeledInputs) -> WheeledSegments:
     W, L, Xc, Yc, Yp = a["weight"], a["wheelbase"], a["cg_x"], a["cg_height"], a["hitch_height"]
     B = a["ballast_per_front_wheel"]
     T = logforces.slope_angle(a["slope"])
-    h1 = a["driveline_efficiency"] / 100.0 * a["engine_power"]
     WR1, WR2 = _rated_loads(a)
     Xp = np.where(bogie, -a["hitch_x"], a["hitch_x"])
     rear_tires = np.where(bogie, 4.0, 2.0)  # tires sharing the rear load
     rated = (WR1, np.where(bogie, 2.0 * WR2, WR2))  # seed's "N2*0.5/(2*WR2)" per bogie tire
     start = traction_models.SLIP_SEARCH_START[method]
-    new_model = method != "ashmore"
 
     # 3.1 log forces
     q, P1, P2, maxtens, lifts_off = _log_forces(a, T)
@@ -260,60 +297,33 @@ def wheeled_segments(x: WheeledInputs) -> WheeledSegments:
     out, fail_front, fail_rear = _axles(N1, N2, a, rated, method)
     fail_tire = (N1 / 2 > WR1) | (N2 / rear_tires > WR2)
     demand = traction.BREAKOUT_FACTOR * P2 + W * np.sin(T)
-    n = N1.size
-    monotone = method != "brixius"  # Brixius's net traction falls past a peak slip
-    loaded = traction.slip_search(lambda S: out.pull(S) - demand, n, start, monotone)
-    PP_last = out.pull(np.full(n, traction.last_coarse_slip(start)))
+    loaded, V2, weak_loaded = _travel(out, demand, (P2, (W + 2 * B) * np.sin(T)), a, method)
+    PP_last = out.pull(np.full(N1.size, traction.last_coarse_slip(start)))
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         C4 = (demand - PP_last) / demand * 100.0
-    resistance = out.rolling_resistance(loaded.slip) + P2 + (W + 2 * B) * np.sin(T)
-    V2 = traction.travel_speed(a["workpace"], loaded.slip, h1, resistance)
-    weak_loaded = loaded.failed & new_model & (demand <= 0)  # C-1 insufficient_traction
 
     # 3.4 unloaded return trip
     N5, N6 = traction.unloaded_axle_loads(W, L, Xc, Yc, T, B)
     back, fail_front_u, fail_rear_u = _axles(N5, N6, a, rated, method)
     climb = W * np.sin(-T)
-    unloaded = traction.slip_search(lambda S1: back.pull(S1) - climb, n, start, monotone)
-    V3 = traction.travel_speed(
-        a["workpace"],
-        unloaded.slip,
-        h1,
-        back.rolling_resistance(unloaded.slip) + (W + 2 * B) * np.sin(-T),
-    )
-    weak_unloaded = unloaded.failed & new_model & (-T <= 0)
+    unloaded, V3, weak_unloaded = _travel(back, climb, ((W + 2 * B) * np.sin(-T),), a, method)
 
     # 3.5 speed limits, sinkage, contact stress
     V4 = a["min_speed"] * MPH
     V2_power, V3_power = V2, V3
     V2 = traction.capped_speed(V2, a["max_speed"] * MPH)
     V3 = traction.capped_speed(V3, a["max_speed"] * MPH)
-    failures: list[Any] = [
-        lifts_off,
-        fail_front,
-        fail_rear,
-        fail_tire,
-        loaded.failed & ~weak_loaded,
-        weak_loaded,
-        fail_front_u,
-        fail_rear_u,
-        unloaded.failed & ~weak_unloaded,
-        weak_unloaded,
-        (V2 < V4) | (V3 < V4),
-        tires.excessive_sinkage(a["diameter"], out.rear_numeric),
-    ]
-    stress = tires.mean_contact_stress(a["rear_inflation"], a["ply_rating"])
-    tracks_on = ~np.isnan(a["track_width"])
-    footprint = a["track_width"] * a["track_contact_length"]
+    failures: list[Any] = [lifts_off, fail_front, fail_rear, fail_tire]  # in CHECKS order
+    failures += [loaded.failed & ~weak_loaded, weak_loaded, fail_front_u, fail_rear_u]
+    failures += [unloaded.failed & ~weak_unloaded, weak_unloaded, (V2 < V4) | (V3 < V4)]
+    failures += [tires.excessive_sinkage(a["diameter"], out.rear_numeric)]
     loaded_braking = unloaded_braking = None
-    if np.any(~np.isnan(a["stopping_distance"])):
+    if np.any(~np.isnan(a["stopping_distance"])):  # C-2, after Part A's checks
         loaded_braking, unloaded_braking, holds = braking.directions(
             a, method, out, back, P2, T, (V2_power, V2, V3_power, V3)
         )
         failures += holds
-        braked = ~np.isnan(a["stopping_distance"])
-        V2 = np.where(braked, loaded_braking.speed * MPH, V2)
-        V3 = np.where(braked, unloaded_braking.speed * MPH, V3)
+        V2, V3 = _braked_speeds(a, (V2, V3), (loaded_braking, unloaded_braking))
     result = WheeledSegments(
         log_normal_force=q,
         log_tangential_force=P2,
@@ -327,8 +337,8 @@ def wheeled_segments(x: WheeledInputs) -> WheeledSegments:
         speed=V2 / MPH,
         unloaded_speed=V3 / MPH,
         contact_stress_front=tires.mean_contact_stress(a["front_inflation"], a["ply_rating"]),
-        contact_stress_rear=np.where(tracks_on, N2 * 0.5 / footprint, stress),
-        unloaded_contact_stress_rear=np.where(tracks_on, N6 * 0.5 / footprint, stress),
+        contact_stress_rear=_rear_contact_stress(a, N2),
+        unloaded_contact_stress_rear=_rear_contact_stress(a, N6),
         travel_time=production.segment_travel_time(a["distance"], V2, V3),
         failure=np.select(failures, list(range(1, len(failures) + 1)), 0),
         capacity_excess=C4,
