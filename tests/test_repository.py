@@ -90,3 +90,22 @@ def test_every_python_name_in_the_guide_exists() -> None:
             else:
                 missing.append(f"{page.name}: {name}")
     assert missing == []
+
+
+def test_modules_and_functions_stay_small() -> None:
+    # The project's size rules for src/skidpc: no module over 600 lines, no function over
+    # 80 lines (definition line to the end of its body, docstring included).
+    import ast
+
+    too_big = []
+    for path in sorted((ROOT / "src" / "skidpc").rglob("*.py")):
+        text = path.read_text()
+        name = path.relative_to(ROOT)
+        if len(text.splitlines()) > 600:
+            too_big.append(f"{name}: {len(text.splitlines())} lines")
+        for node in ast.walk(ast.parse(text)):
+            if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef):
+                length = (node.end_lineno or node.lineno) - node.lineno + 1
+                if length > 80:
+                    too_big.append(f"{name}:{node.lineno} {node.name}: {length} lines")
+    assert too_big == []
