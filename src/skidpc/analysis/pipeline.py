@@ -228,7 +228,7 @@ def _segment_results(ev: Evaluation, v: int, count: int) -> list[SegmentResult]:
     for j in range(count):
         loaded, unloaded = ev.model.directions(r, v, j)
         out.append(
-            SegmentResult(
+            SegmentResult.model_construct(
                 index=j + 1,
                 distance=float(distance[j]),
                 slope=float(slope[j]),
@@ -293,7 +293,7 @@ def result_of(ev: Evaluation, v: int = 0) -> RunResult:
     )
     warnings += ev.model.rut_warnings(ev.values, S)
     table = [
-        RutResult(
+        RutResult.model_construct(
             index=j + 1,
             passes=int(ev.rut.passes[v, j]),
             passes_exceed_limit=bool(ev.rut.exceeds_limit[v, j]),

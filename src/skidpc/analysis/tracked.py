@@ -450,7 +450,7 @@ class TrackedModel(ArrayModel):
         self, r: TrackedSegments, v: int, j: int
     ) -> tuple[TrackedDirection, TrackedDirection]:
         def direction(d: TrackedDirectionArrays) -> TrackedDirection:
-            return TrackedDirection(
+            return TrackedDirection.model_construct(
                 speed=float(d.speed[v, j]),
                 slip=float(d.slip[v, j]),
                 resultant_location=float(d.resultant_location[v, j]),

@@ -112,9 +112,9 @@ def wheeled_pass_ruts(sc: Scenario | ScenarioValues, r: WheeledSegments) -> Floa
 
 def _braked_direction(base: WheeledDirection, b: Braking, v: int, j: int) -> BrakedWheeledDirection:
     cap = float(b.capacity_speed[v, j])
-    return BrakedWheeledDirection(
+    return BrakedWheeledDirection.model_construct(
         **base.model_dump(),
-        speed_limit=SPEED_LIMITS[int(b.limit[v, j])],
+        speed_limit=SPEED_LIMITS[int(b.limit[v, j])],  # type: ignore[arg-type]
         braking_deceleration=float(b.deceleration[v, j]),
         stopping_speed=float(b.stopping_speed[v, j]),
         brake_capacity_speed=cap if np.isfinite(cap) else None,
@@ -143,7 +143,7 @@ class WheeledModel(ArrayModel):
             stress: FloatArray,
             braking: Braking | None,
         ) -> WheeledDirection:
-            out = WheeledDirection(
+            out = WheeledDirection.model_construct(
                 speed=float(speed[v, j]),
                 slip=float(slip[v, j]),
                 front_load=float(front[v, j]),
