@@ -1,0 +1,496 @@
+"""Batch runs: a table of variants, one row each, through the array path (``skidpc batch``).
+
+A table (a pandas DataFrame, read from CSV or Parquet by :func:`read_table`) has one column
+per field path (``vehicle.weight``, ``operation.turn_weight``, ``segment[2].cone_index``,
+``segment[*].cone_index``), optionally ``scenario`` (a scenario file, relative to the
+table's folder) and ``vehicle.preset`` (a catalogue machine). :func:`run_batch` gives one
+result row per input row, in input order; every row is validated like a file and a bad row
+is reported with its row number and the field path, without stopping the others.
+
+How rows are evaluated: rows are grouped by their base (scenario file, preset and any text
+value that changes the scenario's structure, e.g. ``operation.suspension``); one base
+scenario is built per group; the group's rows are split by which columns they give (an
+empty cell keeps the base value) and then into partitions of at most
+:data:`PARTITION_ROWS` rows, and each partition is one :func:`skidpc.sweep` — one
+evaluation of the array core. With a ``dask.distributed`` client the same partitions are
+tasks that call :func:`run_batch` on a worker; the results are identical (the array core
+computes every variant independently of the others in its evaluation).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+import numpy.typing as npt
+
+from .api import SUMMARY_FIELDS, PresetResolver, load, sweep
+from .scenario import Scenario, ScenarioError, read_raw
+from .scenario.paths import parse_path
+
+if TYPE_CHECKING:  # pragma: no cover
+    import pandas as pd
+
+__all__ = [
+    "MAX_LOAD_COLUMNS",
+    "PARTITION_ROWS",
+    "PRESET",
+    "SCENARIO",
+    "TableError",
+    "read_table",
+    "run_batch",
+    "write_table",
+]
+
+SCENARIO = "scenario"
+PRESET = "vehicle.preset"
+#: Rows of one base and one set of given columns per evaluation (and per Dask task).
+PARTITION_ROWS = 2_500
+#: Columns added by ``max_load=True`` (extensions.md C-3, in the row's units).
+MAX_LOAD_COLUMNS = ("max_load", "max_load_binding", "max_load_segment")
+#: Text fields a sweep varies; any other text value is part of the row's base.
+_SWEPT_TEXT = {"soil", "traffic"}
+_RESULT_COLUMNS = ("units", "ok", "error_code", "error_segment", "error_message")
+TABLE_SUFFIXES = (".csv", ".parquet", ".pq")
+OUTPUT_SUFFIXES = (".csv", ".parquet", ".xlsx")
+
+Progress = Callable[[int], None]
+
+
+class TableError(ValueError):
+    """The table itself cannot be run (unreadable, empty, a column that is no field path,
+    no scenario for its rows): nothing is computed. ``problems`` are the lines to print."""
+
+    def __init__(self, problems: Sequence[str]) -> None:
+        self.problems = list(problems)
+        super().__init__("; ".join(self.problems))
+
+
+# --------------------------------------------------------------------------- files
+def read_table(path: str | Path) -> pd.DataFrame:
+    """A batch table from a CSV or Parquet file (by its suffix); raises :class:`TableError`."""
+    import pandas as pd
+
+    path = Path(path)
+    suffix = path.suffix.lower()
+    if suffix not in TABLE_SUFFIXES:
+        raise TableError([f"{path}: give a .csv or .parquet table"])
+    try:
+        if suffix == ".csv":
+            table = pd.read_csv(path, skipinitialspace=True)
+        else:
+            table = pd.read_parquet(path)
+    except FileNotFoundError:
+        raise TableError([f"{path}: file not found"]) from None
+    except (OSError, ValueError, UnicodeDecodeError) as exc:  # pandas and pyarrow parse errors
+        raise TableError([f"{path}: cannot be read as a table ({exc})"]) from None
+    if table.empty:
+        raise TableError([f"{path}: the table has no rows"])
+    return table
+
+
+def write_table(frame: pd.DataFrame, path: Path) -> None:
+    """Write ``frame`` as CSV, Parquet or xlsx (by the suffix) to ``path`` as it is; the
+    command line writes to a temporary name and renames (see :mod:`skidpc.cli.batch`)."""
+    suffix = path.suffix.lower()
+    if suffix == ".csv":
+        frame.to_csv(path, index=False)
+    elif suffix in (".parquet", ".pq"):
+        frame.to_parquet(path, index=False)
+    elif suffix == ".xlsx":
+        frame.to_excel(path, index=False, engine="openpyxl", sheet_name="batch")
+    else:
+        raise TableError([f"{path}: write a .csv, .parquet or .xlsx file"])
+
+
+# --------------------------------------------------------------------------- cells
+def field_columns(table: pd.DataFrame) -> list[str]:
+    """The table's field-path columns (all but ``scenario``); raises :class:`TableError`
+    naming every column that is no field path."""
+    problems: list[str] = []
+    paths: list[str] = []
+    for name in table.columns:
+        if name == SCENARIO:
+            continue
+        if not isinstance(name, str):
+            problems.append(f"column {name!r}: a column is named by a field path")
+            continue
+        try:
+            parse_path(name)
+        except ScenarioError as exc:
+            problems += [f"column {p}" for p in exc.problems]
+            continue
+        paths.append(name)
+    if problems:
+        raise TableError(problems)
+    return paths
+
+
+def _missing(value: Any) -> bool:
+    return value is None or (isinstance(value, float) and math.isnan(value)) or value is np.nan
+
+
+def _cell(value: Any) -> Any:
+    """A cell as the scenario takes it: None when empty, a number or a boolean when it reads
+    as one (CSV cells of a column with a text value are text), else the text."""
+    if isinstance(value, np.generic):
+        value = value.item()
+    if _missing(value):
+        return None
+    if isinstance(value, str):
+        text = value.strip()
+        if text == "":
+            return None
+        if text.lower() in ("true", "false"):
+            return text.lower() == "true"
+        for number in (int, float):
+            try:
+                return number(text)
+            except ValueError:
+                pass
+        return text
+    try:
+        import pandas as pd
+
+        if value is pd.NA:
+            return None
+    except ImportError:  # pragma: no cover - pandas is a dependency
+        pass
+    return value
+
+
+def _cells(table: pd.DataFrame, column: str) -> list[Any]:
+    return [_cell(v) for v in table[column].tolist()]
+
+
+def _fixed(path: str, value: Any) -> bool:
+    """A text value that is not swept (it changes the base: suspension, traction model…)."""
+    return isinstance(value, str) and parse_path(path).field not in _SWEPT_TEXT
+
+
+# --------------------------------------------------------------------------- plan
+@dataclass
+class Group:
+    """Rows of one base scenario (or the reason no base could be made for them)."""
+
+    base: Scenario | None
+    refusal: str | None
+    positions: list[int] = field(default_factory=list)
+
+
+@dataclass(frozen=True)
+class Part:
+    """Rows of one group that give the same columns, evaluated in one sweep."""
+
+    group: int
+    columns: tuple[str, ...]
+    positions: npt.NDArray[np.intp]
+
+
+class _Bases:
+    """Builds (and caches) the base scenario of each (scenario file, preset, fixed values)."""
+
+    def __init__(self, base: Any, root: Path, resolver: PresetResolver | None) -> None:
+        self.base, self.root, self.resolver = base, root, resolver
+        self.raw: dict[str | None, Any] = {}
+
+    def raw_of(self, source: str | None) -> tuple[Any, str]:
+        if source is None:
+            if isinstance(self.base, Scenario):
+                return self.base.model_dump(exclude_none=True), "scenario"
+            if isinstance(self.base, Mapping):
+                return dict(self.base), "scenario"
+            if self.base is None:
+                raise ScenarioError(SCENARIO, ["no scenario: give a scenario column or a base"])
+            source_name = str(self.base)
+            path = Path(self.base)
+        else:
+            source_name, path = source, self.root / source
+        if source not in self.raw:
+            self.raw[source] = read_raw(path)
+        return self.raw[source], source_name
+
+    def build(self, source: str | None, preset: str | None, fixed: tuple[Any, ...]) -> Scenario:
+        if source is None and preset is None and isinstance(self.base, Scenario):
+            sc = self.base
+        else:
+            raw, name = self.raw_of(source)
+            if preset is not None:  # the catalogue machine replaces the base's [vehicle]
+                if not isinstance(raw, Mapping):
+                    raise ScenarioError(name, ["not a scenario (a table of tables)"])
+                raw = {**raw, "vehicle": {"preset": preset}}
+            try:
+                sc = load(raw, self.resolver)
+            except ScenarioError as exc:
+                raise ScenarioError(name, exc.problems) from None
+        return sc.replace(dict(fixed)) if fixed else sc
+
+
+def _text(value: Any) -> str | None:
+    value = _cell(value)
+    if value is None:
+        return None
+    return str(int(value)) if isinstance(value, float) and value.is_integer() else str(value)
+
+
+def plan(
+    table: pd.DataFrame,
+    base: Any,
+    root: Path,
+    resolver: PresetResolver | None,
+    partition_rows: int = PARTITION_ROWS,
+) -> tuple[list[Group], list[Part]]:
+    """The groups (one base each) and the parts (one sweep each) of ``table``."""
+    paths = [p for p in field_columns(table) if p != PRESET]
+    if SCENARIO not in table.columns and base is None:
+        raise TableError(["no scenario: give a 'scenario' column or a base scenario"])
+    n = len(table)
+    sources = [_text(v) for v in table[SCENARIO]] if SCENARIO in table.columns else [None] * n
+    presets = [_text(v) for v in table[PRESET]] if PRESET in table.columns else [None] * n
+    cells = {p: _cells(table, p) for p in paths}
+    bases = _Bases(base, root, resolver)
+    groups: list[Group] = []
+    index: dict[tuple[Any, ...], int] = {}
+    patterns: dict[tuple[int, tuple[str, ...]], list[int]] = {}
+    for i in range(n):
+        fixed = tuple((p, c[i]) for p, c in cells.items() if _fixed(p, c[i]))
+        key = (sources[i], presets[i], fixed)
+        if key not in index:
+            index[key] = len(groups)
+            try:
+                groups.append(Group(bases.build(*key), None))
+            except ScenarioError as exc:
+                groups.append(Group(None, _refusal_text(exc)))
+        g = index[key]
+        groups[g].positions.append(i)
+        given = tuple(p for p, c in cells.items() if c[i] is not None and not _fixed(p, c[i]))
+        patterns.setdefault((g, given), []).append(i)
+    parts = []
+    for (g, given), rows in patterns.items():
+        if groups[g].base is None:
+            continue
+        for start in range(0, len(rows), partition_rows):
+            chunk = np.asarray(rows[start : start + partition_rows], dtype=np.intp)
+            parts.append(Part(g, given, chunk))
+    return groups, parts
+
+
+def _refusal_text(exc: ScenarioError) -> str:
+    lines = "; ".join(exc.problems)
+    prefix = exc.source if exc.source not in ("scenario", "replace") else ""
+    return f"{prefix}: {lines}" if prefix else lines
+
+
+# --------------------------------------------------------------------------- evaluation
+def _values(cells: list[Any]) -> npt.NDArray[Any]:
+    """A part's cells of one column as the array a sweep takes (bool, int, float or text)."""
+    numbers = [c for c in cells if isinstance(c, int | float) and not isinstance(c, bool)]
+    try:
+        if all(isinstance(c, bool) for c in cells):
+            return np.asarray(cells, dtype=bool)
+        if len(numbers) == len(cells):
+            integral = all(isinstance(c, int) for c in cells)
+            return np.asarray(cells, dtype=np.int64 if integral else float)
+    except OverflowError:  # an integer beyond int64: the loader words the refusal
+        pass
+    return np.asarray(cells, dtype=object)
+
+
+def _evaluate(
+    base: Scenario, variations: dict[str, npt.NDArray[Any]], n: int, with_max_load: bool
+) -> pd.DataFrame:
+    """One sweep of ``n`` variants of ``base``: the result columns, positions 0..n-1."""
+    swept = variations or {"operation.turn_weight": np.full(n, base.operation.turn_weight)}
+    try:
+        frame = sweep(base, swept, messages=True)
+    except ScenarioError as exc:  # a path this base does not have (a segment, a field…)
+        return _refused(n, base.units, "; ".join(exc.problems))
+    frame.insert(0, "units", base.units)
+    frame = frame.drop(columns=list(swept))
+    if with_max_load:
+        _add_max_load(frame, base, variations)
+    return frame
+
+
+def _add_max_load(
+    frame: pd.DataFrame, base: Scenario, variations: dict[str, npt.NDArray[Any]]
+) -> None:
+    from .api import max_load
+
+    found: list[tuple[float, str | None, int]] = []
+    for k, code in enumerate(frame["error_code"].tolist()):
+        if code == "invalid_input":
+            found.append((math.nan, None, -1))
+            continue
+        sc = base.replace({p: v[k] for p, v in variations.items()}) if variations else base
+        ml = max_load(sc)
+        weight = math.nan if ml.turn_weight is None else ml.turn_weight
+        found.append((weight, ml.binding, -1 if ml.segment is None else ml.segment))
+    weights, bindings, segments = zip(*found, strict=True) if found else ((), (), ())
+    frame["max_load"] = np.asarray(weights, dtype=float)
+    frame["max_load_binding"] = np.asarray(bindings, dtype=object)
+    frame["max_load_segment"] = np.asarray(segments, dtype=np.int64)
+
+
+def _refused(n: int, units: str | None, message: str) -> pd.DataFrame:
+    import pandas as pd
+
+    return pd.DataFrame(
+        {
+            "units": np.full(n, units, dtype=object),
+            "ok": np.zeros(n, dtype=bool),
+            "error_code": np.full(n, "invalid_input", dtype=object),
+            "error_segment": np.full(n, -1, dtype=np.int64),
+            "error_message": np.full(n, message, dtype=object),
+        }
+    )
+
+
+def evaluate_part(
+    table: pd.DataFrame, part: Part, base: Scenario, with_max_load: bool
+) -> pd.DataFrame:
+    """The result columns of one part's rows (in the part's order)."""
+    rows = part.positions
+    variations = {p: _values([_cell(v) for v in table[p].to_numpy()[rows]]) for p in part.columns}
+    return _evaluate(base, variations, rows.size, with_max_load)
+
+
+# --------------------------------------------------------------------------- run
+def run_batch(
+    table: pd.DataFrame,
+    base: Scenario | str | Path | Mapping[str, Any] | None = None,
+    *,
+    root: Path | None = None,
+    max_load: bool = False,
+    client: Any = None,
+    progress: Progress | None = None,
+    preset_resolver: PresetResolver | None = None,
+    row_numbers: Sequence[int] | None = None,
+    partition_rows: int = PARTITION_ROWS,
+) -> pd.DataFrame:
+    """Every row of ``table`` as a variant of its base scenario; one result row per input
+    row, in input order.
+
+    table : columns named by field path (values in the base scenario's units), optionally
+        ``scenario`` (a file relative to ``root``, default the working folder) and
+        ``vehicle.preset`` (a catalogue machine: it replaces the base's ``[vehicle]``
+        table; the row's other ``vehicle.*`` cells then apply). An empty cell keeps the
+        base value.
+    base : the scenario of rows without a ``scenario`` cell (a :class:`Scenario`, a file
+        or a mapping of its tables).
+    max_load : also give each row's maximum load (C-3), its binding constraint and segment.
+    client : a ``dask.distributed.Client``; the partitions are then tasks calling this
+        function on the workers (which need skidpc installed), gathered in input order.
+    progress : called with the number of rows each finished partition held.
+    row_numbers : the numbers messages give the rows (default 1, 2, … as a user counts).
+
+    Returns the ``row`` number, the table's columns, ``units``, ``ok``, ``error_code``,
+    ``error_segment`` (1-based, -1 for none), ``error_message`` (``"row N: …"``, with the
+    field path for a refused row), the summary fields, with ``max_load`` the columns of
+    :data:`MAX_LOAD_COLUMNS`, and ``rut[j].passes`` when a base asks for rut depth (-1 where
+    the row has none). Raises :class:`TableError` for a table that cannot be run at all.
+    """
+    import pandas as pd
+
+    n = len(table)
+    numbers = np.arange(1, n + 1) if row_numbers is None else np.asarray(row_numbers)
+    if numbers.shape != (n,):
+        raise ValueError("row_numbers: give one number per row")
+    groups, parts = plan(table, base, root or Path.cwd(), preset_resolver, partition_rows)
+    tick = progress or (lambda _: None)
+    pieces: list[pd.DataFrame] = []
+    for g in groups:
+        if g.refusal is not None:
+            units = g.base.units if g.base is not None else None
+            pieces.append(_placed(_refused(len(g.positions), units, g.refusal), g.positions))
+            tick(len(g.positions))
+    if client is None:
+        for part in parts:
+            base_of = groups[part.group].base
+            assert base_of is not None
+            pieces.append(_placed(evaluate_part(table, part, base_of, max_load), part.positions))
+            tick(part.positions.size)
+    else:
+        pieces += _on_dask(client, table, groups, parts, numbers, max_load, tick)
+    results = _assemble(pieces, n, max_load)
+    messages = results["error_message"].to_numpy(dtype=object)
+    results["error_message"] = [
+        None if _missing(m) else f"row {k}: {m}" for k, m in zip(numbers, messages, strict=True)
+    ]
+    inputs = table.reset_index(drop=True)
+    out = pd.concat([pd.DataFrame({"row": numbers.astype(np.int64)}), inputs, results], axis=1)
+    return out
+
+
+def _placed(frame: pd.DataFrame, positions: Sequence[int] | npt.NDArray[np.intp]) -> pd.DataFrame:
+    frame.index = np.asarray(positions, dtype=np.intp)
+    return frame
+
+
+def _on_dask(
+    client: Any,
+    table: pd.DataFrame,
+    groups: list[Group],
+    parts: list[Part],
+    numbers: npt.NDArray[Any],
+    with_max_load: bool,
+    tick: Progress,
+) -> list[pd.DataFrame]:
+    """Each part as a task running :func:`run_batch` on a worker; the result columns."""
+    from distributed import as_completed
+
+    futures = {}
+    for part in parts:
+        rows = part.positions
+        sub = table.iloc[rows][list(part.columns)].reset_index(drop=True)
+        future = client.submit(
+            run_batch,
+            sub,
+            groups[part.group].base,
+            max_load=with_max_load,
+            row_numbers=numbers[rows],
+            partition_rows=max(rows.size, 1),
+            pure=False,
+        )
+        futures[future] = part
+    pieces = []
+    for future in as_completed(list(futures)):
+        part = futures[future]
+        done = future.result()
+        frame = done.drop(columns=["row", *part.columns]).reset_index(drop=True)
+        # messages come back numbered; _assemble's numbering is applied once, here removed
+        frame["error_message"] = [
+            None if _missing(m) else m.split(": ", 1)[1] for m in frame["error_message"]
+        ]
+        pieces.append(_placed(frame, part.positions))
+        tick(part.positions.size)
+    return pieces
+
+
+def _rut_order(name: str) -> int:
+    return int(name[len("rut[") : name.index("]")])
+
+
+def _assemble(pieces: list[pd.DataFrame], n: int, with_max_load: bool) -> pd.DataFrame:
+    """The result columns of every row, in input order, with one dtype per column."""
+    import pandas as pd
+
+    frame = pd.concat(pieces).sort_index() if pieces else pd.DataFrame(index=range(n))
+    frame = frame.reindex(range(n))
+    rut = sorted((c for c in frame.columns if c.startswith("rut[")), key=_rut_order)
+    order = [*_RESULT_COLUMNS, *SUMMARY_FIELDS, *(MAX_LOAD_COLUMNS if with_max_load else ())]
+    frame = frame.reindex(columns=order + rut)
+    frame["ok"] = frame["ok"].fillna(False).astype(bool)
+    for name in ("error_segment", *rut, *(("max_load_segment",) if with_max_load else ())):
+        frame[name] = frame[name].fillna(-1).astype(np.int64)
+    for name in SUMMARY_FIELDS + (("max_load",) if with_max_load else ()):
+        frame[name] = frame[name].astype(float)
+    text = ["units", "error_code", "error_message"]
+    text += ["max_load_binding"] if with_max_load else []
+    for name in text:
+        frame[name] = np.asarray([None if _missing(v) else v for v in frame[name]], dtype=object)
+    return frame.reset_index(drop=True)
