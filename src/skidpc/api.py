@@ -42,6 +42,8 @@ SUMMARY_FIELDS = (
     "cost_per_mbf",
     "cost_per_ccf",
     "travel_time",
+    "production_m3_per_hour",
+    "cost_per_m3",
 )
 #: Text fields a sweep may vary (the per-segment soil and traffic classes); every other
 #: swept field must be a number or a boolean.

@@ -191,11 +191,14 @@ class Summary(Quantities):
     UNITS: ClassVar[dict[str, str]] = {"turn_weight": "mass"}
     turn_weight: float
     turn_time: float
-    production_mbf_per_hour: float
-    production_ccf_per_hour: float
+    production_mbf_per_hour: float | None  # null without operation.weight_per_mbf
+    production_ccf_per_hour: float | None
     cost_per_mbf: float | None
     cost_per_ccf: float | None
     travel_time: float | None = None  # skidpc addition: turn time without the terminal time
+    #: With operation.weight_per_m3 only (the keys are left out of the JSON otherwise).
+    production_m3_per_hour: float | None = None
+    cost_per_m3: float | None = None
 
 
 class RutResult(Quantities):
@@ -278,6 +281,9 @@ class RunResult(BaseModel):
         data = self.model_dump(mode="python")
         if data["max_load"] is None:  # the key exists only when the search was asked for
             del data["max_load"]
+        for summary in (data["summary"], (data.get("max_load") or {}).get("summary")):
+            if summary is not None and summary["production_m3_per_hour"] is None:
+                del summary["production_m3_per_hour"], summary["cost_per_m3"]
         return _finite(data)
 
     def to_json(self, indent: int | None = 2) -> str:

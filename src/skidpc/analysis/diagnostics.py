@@ -122,3 +122,20 @@ def rut_range_warnings(
                     )
                 )
     return out
+
+
+def required_trips_warning(segment: int, passes: int, required: int) -> Diagnostic:
+    """The rut limit of ``segment`` comes after ``passes`` round trips, fewer than the
+    ``required`` ones the trail must carry."""
+    return Diagnostic.worded(
+        "warning",
+        "rut_limit_before_required_trips",
+        segment,
+        "Rut depth, segment {j}: the rut limit is reached after {passes} round trips, before "
+        "the {required} the trail must carry",
+        "plan fewer trips over this segment, a lighter load or lower tire pressure, wider "
+        "tires or tracks, or a drier season",
+        j=segment,
+        passes=passes,
+        required=required,
+    )

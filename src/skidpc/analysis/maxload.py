@@ -54,9 +54,9 @@ class Limits:
     @classmethod
     def of(cls, sc: Scenario) -> Limits:
         table = getattr(sc, "max_load", None)
-        if table is None:
-            return cls()
         values = {k: getattr(table, k, None) for k in cls.__dataclass_fields__}
+        if values["required_trips"] is None:  # [operation] required_trips is the default
+            values["required_trips"] = sc.operation.required_trips
         return cls(**{k: v for k, v in values.items() if v is not None})
 
 

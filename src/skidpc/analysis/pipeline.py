@@ -158,21 +158,26 @@ def _first(mask: npt.NDArray[np.bool_]) -> IntArray:
     return np.where(mask.any(axis=-1), np.argmax(mask, axis=-1), -1).astype(np.intp)
 
 
+#: Volume units of the production summary: weight_per_<unit> gives production_<unit>_per_hour
+#: and cost_per_<unit> (m3 is the contract's later addition, scenario-format.md).
+VOLUME_UNITS = ("mbf", "ccf", "m3")
+
+
 def summarize(values: ScenarioValues, travel_time: FloatArray) -> dict[str, FloatArray]:
     """The production summary of model-notes §4 from the travel time of a turn [min], (V,)."""
     op = values.operation
     t2 = production.turn_time(travel_time, op("terminal_time"))
     lbs = production.pounds_per_hour(op("turn_weight"), t2, op("delay"))
     V = travel_time.shape[0]
-    return {
-        "turn_weight": _per_variant(op("turn_weight"), V),
-        "turn_time": t2,
-        "production_mbf_per_hour": production.volume_per_hour(lbs, op("weight_per_mbf")),
-        "production_ccf_per_hour": production.volume_per_hour(lbs, op("weight_per_ccf")),
-        "cost_per_mbf": production.cost_per_unit(op("operating_cost"), lbs, op("weight_per_mbf")),
-        "cost_per_ccf": production.cost_per_unit(op("operating_cost"), lbs, op("weight_per_ccf")),
-        "travel_time": travel_time,
-    }
+    out = {"turn_weight": _per_variant(op("turn_weight"), V), "turn_time": t2}
+    for unit in VOLUME_UNITS:  # a volume unit without its log weight gives NaN (null)
+        weight = values.optional("operation", f"weight_per_{unit}")
+        weight = weight[:, 0] if isinstance(weight, np.ndarray) else weight  # (V, 1) → (V,)
+        with np.errstate(invalid="ignore"):
+            out[f"production_{unit}_per_hour"] = production.volume_per_hour(lbs, weight)
+            out[f"cost_per_{unit}"] = production.cost_per_unit(op("operating_cost"), lbs, weight)
+    out["travel_time"] = travel_time
+    return {k: _per_variant(v, V) for k, v in out.items()}
 
 
 def evaluate(values: ScenarioValues) -> Evaluation:
@@ -245,15 +250,29 @@ def _segment_results(ev: Evaluation, v: int, count: int) -> list[SegmentResult]:
 
 def _summary(ev: Evaluation, v: int) -> Summary:
     s = {k: float(a[v]) for k, a in ev.summary.items()}
+    volumes: dict[str, float | None] = {}
+    for unit in VOLUME_UNITS:
+        volumes[f"production_{unit}_per_hour"] = _opt(s[f"production_{unit}_per_hour"])
+        volumes[f"cost_per_{unit}"] = _opt(s[f"cost_per_{unit}"])
     return Summary(
         turn_weight=s["turn_weight"],
         turn_time=s["turn_time"],
-        production_mbf_per_hour=s["production_mbf_per_hour"],
-        production_ccf_per_hour=s["production_ccf_per_hour"],
-        cost_per_mbf=_opt(s["cost_per_mbf"]),
-        cost_per_ccf=_opt(s["cost_per_ccf"]),
         travel_time=s["travel_time"],
+        **volumes,
     )
+
+
+def _required_trips_warnings(ev: Evaluation, v: int) -> list[Diagnostic]:
+    """``rut_limit_before_required_trips`` for each segment whose rut limit comes before the
+    round trips the trail must carry (``operation.required_trips``, scenario-format.md)."""
+    required = ev.values.scenario.operation.required_trips
+    if required is None or ev.rut is None:
+        return []
+    return [
+        diag.required_trips_warning(j + 1, int(ev.rut.passes[v, j]), required)
+        for j in range(ev.rut.passes.shape[1])
+        if ev.rut.passes[v, j] < required
+    ]
 
 
 def result_of(ev: Evaluation, v: int = 0) -> RunResult:
@@ -292,6 +311,7 @@ def result_of(ev: Evaluation, v: int = 0) -> RunResult:
         _profile(ev, "cone_index", v), _profile(ev, "slash", v)
     )
     warnings += ev.model.rut_warnings(ev.values, S)
+    warnings += _required_trips_warnings(ev, v)
     table = [
         RutResult.model_construct(
             index=j + 1,

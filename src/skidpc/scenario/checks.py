@@ -23,7 +23,8 @@ if TYPE_CHECKING:
 
 def first_problem(sc: Scenario) -> str | None:
     """The first cross-field rule ``sc`` breaks, as a line for the user; None if none."""
-    for check in (_speeds, _log_length, _arch, _rigid_log, _tracked_rut, _family, _max_load):
+    checks = (_speeds, _log_length, _arch, _rigid_log, _tracked_rut, _family, _max_load)
+    for check in (*checks, _volume_units, _required_trips):
         problem = check(sc)
         if problem is not None:
             return problem
@@ -181,4 +182,25 @@ def _max_load(sc: Scenario) -> str | None:
                     f"max_load.{name} = {value!r}: axle loads are for wheeled machines; a "
                     "tracked_skidder does not take it"
                 )
+    return None
+
+
+def _volume_units(sc: Scenario) -> str | None:
+    """At least one of the log weights per volume unit (scenario-format, additions)."""
+    op = sc.operation
+    if op.weight_per_mbf is None and op.weight_per_ccf is None and op.weight_per_m3 is None:
+        return (
+            "operation: give at least one of weight_per_mbf, weight_per_ccf, weight_per_m3 "
+            "(the log weight of a volume unit; production and cost are per that unit)"
+        )
+    return None
+
+
+def _required_trips(sc: Scenario) -> str | None:
+    trips = sc.operation.required_trips
+    if trips is not None and not sc.wants_rut:
+        return (
+            f"operation.required_trips = {trips!r}: needs max_rut_depth on every segment "
+            "(the rut limit the trips are counted against)"
+        )
     return None

@@ -211,8 +211,18 @@ class Operation(StrictModel):
     terminal_time: NonNegative = quantity("time", "minutes per turn not travelling")
     delay: Annotated[float, Field(ge=0, lt=100)] = quantity("percent", default=0.0)
     operating_cost: NonNegative = quantity("cost", "machine and operator cost")
-    weight_per_mbf: Positive = quantity("weight", "log weight of 1000 board feet")
-    weight_per_ccf: Positive = quantity("weight", "log weight of 100 cubic feet")
+    weight_per_mbf: Positive | None = quantity(
+        "weight", "log weight of 1000 board feet (at least one weight_per_* is required)", None
+    )
+    weight_per_ccf: Positive | None = quantity("weight", "log weight of 100 cubic feet", None)
+    weight_per_m3: Positive | None = quantity(
+        "weight", "log weight of one cubic metre; adds production per m3 and cost per m3", None
+    )
+    required_trips: Annotated[int, Field(ge=1, le=500)] | None = Field(
+        None,
+        description="round trips the trail must carry, 1 to 500; needs max_rut_depth on "
+        "every segment; a segment whose rut limit comes first is warned about",
+    )
     # Part C (extensions.md): C-2 braking (wheeled machines), C-4 the rigid log
     stopping_distance: Positive | None = quantity(
         "trail_length",

@@ -174,11 +174,13 @@ class _Variants:
             wheeled_only += [("max_load", f) for f in WHEELED_MAX_LOAD_FIELDS]
         if tracked and any(self.get(s, None, f) is not None for s, f in wheeled_only):
             return np.array(False)
+        segments = range(len(self.base.segment))
+        wants_rut = all(self.get("segment", i, "max_rut_depth") is not None for i in segments)
+        if self.get("operation", None, "required_trips") is not None and not wants_rut:
+            return np.array(False)
         if not self.has_table("max_load"):
             return np.array(True)
         ok = rules.max_slip_ok(self.get("max_load", None, "max_slip"), traction, tracked=tracked)
-        segments = range(len(self.base.segment))
-        wants_rut = all(self.get("segment", i, "max_rut_depth") is not None for i in segments)
         if self.get("max_load", None, "required_trips") is not None and not wants_rut:
             return np.array(False)
         return ok
