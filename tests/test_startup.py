@@ -27,6 +27,9 @@ HEAVY = (
     "plotly",
     "pandas",
     "pint",
+    "dask",
+    "distributed",
+    "pyarrow",
 )
 
 

@@ -141,6 +141,8 @@ def _cell(value: Any) -> Any:
         value = value.item()
     if _missing(value):
         return None
+    if isinstance(value, float) and value.is_integer() and abs(value) < 2.0**53:
+        return int(value)  # a whole number in a column pandas read as float (empty cells)
     if isinstance(value, str):
         text = value.strip()
         if text == "":

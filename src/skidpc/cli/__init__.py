@@ -16,6 +16,7 @@ from typing import Annotated
 
 import typer
 
+from .batch import batch_command
 from .common import EXIT_INVALID, EXIT_MODEL_ERROR, EXIT_OK
 from .compare import compare_command, unit_command
 from .maxload import maxload_command
@@ -61,6 +62,7 @@ app.command("validate")(validate_command)
 app.command("schema")(schema_command)
 app.command("rut")(rut_command)
 app.command("maxload")(maxload_command)
+app.command("batch")(batch_command)
 app.command("compare")(compare_command)
 app.command("unit")(unit_command)
 app.command("serve")(serve_command)
