@@ -20,6 +20,7 @@ from .batch import batch_command
 from .common import EXIT_INVALID, EXIT_MODEL_ERROR, EXIT_OK
 from .compare import compare_command, unit_command
 from .maxload import maxload_command
+from .profile import profile_command
 from .run import run_command, rut_command, schema_command, validate_command
 from .serve import serve_command
 from .vehicles import new_command, vehicles_app
@@ -63,6 +64,7 @@ app.command("schema")(schema_command)
 app.command("rut")(rut_command)
 app.command("maxload")(maxload_command)
 app.command("batch")(batch_command)
+app.command("profile")(profile_command)
 app.command("compare")(compare_command)
 app.command("unit")(unit_command)
 app.command("serve")(serve_command)

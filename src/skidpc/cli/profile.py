@@ -1,0 +1,190 @@
+"""``skidpc profile``: ``[[segment]]`` tables from a GPX track or a line on a DEM.
+
+The work is :mod:`skidpc.terrain`'s (imported when the command runs: gpxpy, pyproj,
+shapely and rasterio load only here). Every bad input is one line naming the file and
+exit 2 (``fail_invalid``).
+"""
+
+from __future__ import annotations
+
+from enum import StrEnum
+from pathlib import Path
+from typing import Annotated, Any
+
+import typer
+
+from .common import EXIT_INVALID, CatalogOption, Units, console, emit, fail_invalid, lazy_resolver
+
+
+class Soil(StrEnum):
+    fine = "fine"
+    coarse = "coarse"
+
+
+class Traffic(StrEnum):
+    single = "single"
+    multiple = "multiple"
+
+
+class ElevationUnit(StrEnum):
+    m = "m"
+    ft = "ft"
+
+
+def refuse(message: str) -> typer.Exit:
+    """``fail_invalid`` for one line that is not wrapped, however long the paths in it."""
+    console(stderr=True).print(message, style="red", markup=False, soft_wrap=True)
+    return typer.Exit(EXIT_INVALID)
+
+
+def _read_into(into: Path, units: Units | None) -> tuple[dict[str, Any], str]:
+    """The scenario to put the segments into, as plain data, and the units to use."""
+    from ..scenario import ScenarioError
+    from ..scenario.files import read_raw
+
+    try:
+        raw = read_raw(into)
+    except ScenarioError as exc:
+        raise fail_invalid(exc.report()) from None
+    if not isinstance(raw, dict):
+        raise refuse(f"{into}: not a scenario (a TOML table or JSON object)")
+    system = str(raw.get("units", "us"))
+    if units is not None and units.value != system:
+        raise refuse(
+            f"--units {units.value}: {into} is in {system} units; the segments take the "
+            "scenario's units (leave out --units)"
+        )
+    return raw, system
+
+
+def _merged(raw: dict[str, Any], tables: list[dict[str, Any]], into: Path, catalog: Any) -> str:
+    """The scenario with its segments replaced, checked as ``skidpc validate`` does."""
+    import tomli_w
+
+    from ..scenario import ScenarioError
+    from ..scenario.files import apply_preset
+    from ..scenario.validate import validate_scenario
+
+    merged = {**raw, "segment": tables}
+    try:
+        validate_scenario(apply_preset(merged, lazy_resolver(catalog), str(into)), str(into))
+    except ScenarioError as exc:
+        raise fail_invalid(exc.report()) from None
+    return tomli_w.dumps(merged)
+
+
+GpxOption = Annotated[
+    Path | None, typer.Option("--gpx", help="GPX track with elevations.", dir_okay=False)
+]
+DemOption = Annotated[
+    Path | None, typer.Option("--dem", help="GeoTIFF elevation model.", dir_okay=False)
+]
+LineOption = Annotated[
+    Path | None,
+    typer.Option("--line", help="The trail on the DEM: GeoJSON or GPX.", dir_okay=False),
+]
+ReverseOption = Annotated[
+    bool, typer.Option("--reverse", help="The line runs from the landing: turn it.")
+]
+SegmentLengthOption = Annotated[
+    float | None, typer.Option("--segment-length", help="Cut every L (ft | m).")
+]
+SlopeBreakOption = Annotated[
+    float | None,
+    typer.Option("--slope-break", help="Cut where the grade changes by more than P points."),
+]
+MinLengthOption = Annotated[
+    float | None, typer.Option("--min-length", help="Shortest segment (ft | m).")
+]
+ConeIndexOption = Annotated[
+    float | None, typer.Option("--cone-index", help="Cone index of every segment (psi | kPa).")
+]
+ConeIndexRasterOption = Annotated[
+    Path | None,
+    typer.Option("--cone-index-raster", help="GeoTIFF of cone index (psi | kPa): segment means."),
+]
+SoilOption = Annotated[Soil | None, typer.Option("--soil", help="fine or coarse.")]
+TrafficOption = Annotated[Traffic | None, typer.Option("--traffic", help="single or multiple.")]
+SlashOption = Annotated[float | None, typer.Option("--slash", min=0, help="tons/acre | t/ha.")]
+MaxRutDepthOption = Annotated[float | None, typer.Option("--max-rut-depth", min=0, help="in | cm.")]
+UnitsOption = Annotated[
+    Units | None,
+    typer.Option("--units", help="us (ft) or si (m); default us, or the --into scenario's."),
+]
+ElevationUnitsOption = Annotated[
+    ElevationUnit | None,
+    typer.Option("--elevation-units", help="The DEM's z unit (default: the band's, else m)."),
+]
+IntoOption = Annotated[
+    Path | None, typer.Option("--into", help="Put the segments into this scenario.")
+]
+OutputOption = Annotated[Path | None, typer.Option("-o", "--output", help="Output file.")]
+
+
+def profile_command(
+    gpx: GpxOption = None,
+    dem: DemOption = None,
+    line: LineOption = None,
+    reverse: ReverseOption = False,
+    segment_length: SegmentLengthOption = None,
+    slope_break: SlopeBreakOption = None,
+    min_length: MinLengthOption = None,
+    cone_index: ConeIndexOption = None,
+    cone_index_raster: ConeIndexRasterOption = None,
+    soil: SoilOption = None,
+    traffic: TrafficOption = None,
+    slash: SlashOption = None,
+    max_rut_depth: MaxRutDepthOption = None,
+    units: UnitsOption = None,
+    elevation_units: ElevationUnitsOption = None,
+    into: IntoOption = None,
+    output: OutputOption = None,
+    catalog: CatalogOption = None,
+) -> None:
+    """Segment tables ([[segment]]) of a trail from a GPX track (--gpx) or a line on a
+    DEM (--dem --line), from the loading point to the landing; cut by --segment-length
+    or by --slope-break with --min-length. With --into, the scenario with these segments.
+    Every bad input: one line naming the file, exit 2."""
+    raw, system = _read_into(into, units) if into is not None else (None, None)
+    system = system or (units.value if units else "us")
+    from ..terrain import TerrainError, build_profile, segments_of
+
+    try:
+        profile = build_profile(
+            gpx=gpx,
+            line=line,
+            dem=dem,
+            reverse=reverse,
+            elevation_unit=elevation_units.value if elevation_units else None,
+        )
+        tables = segments_of(
+            profile,
+            units="si" if system == "si" else "us",
+            segment_length=segment_length,
+            slope_break=slope_break,
+            min_length=min_length,
+            cone_index=cone_index,
+            cone_index_raster=cone_index_raster,
+            soil=soil.value if soil else None,
+            traffic=traffic.value if traffic else None,
+            slash=slash,
+            max_rut_depth=max_rut_depth,
+        )
+    except TerrainError as exc:
+        raise refuse(str(exc)) from None
+    header = _header(profile.source, reverse, tables, system)
+    if raw is not None and into is not None:
+        emit(header + _merged(raw, tables, into, catalog), output)
+    else:
+        import tomli_w
+
+        emit(header + tomli_w.dumps({"segment": tables}), output)
+
+
+def _header(source: str, reverse: bool, tables: list[dict[str, Any]], system: str) -> str:
+    total = sum(t["distance"] for t in tables)
+    unit = "m" if system == "si" else "ft"
+    return (
+        f"# skidpc profile: {source}{' (reversed)' if reverse else ''}, "
+        f"{len(tables)} segments, {total:.2f} {unit} along the ground, units = {system!r}\n"
+    )
