@@ -30,6 +30,10 @@ HEAVY = (
     "dask",
     "distributed",
     "pyarrow",
+    "rasterio",
+    "pyproj",
+    "shapely",
+    "gpxpy",
 )
 
 
