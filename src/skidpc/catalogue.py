@@ -22,6 +22,8 @@ from pydantic import TypeAdapter, ValidationError
 from .scenario import ScenarioError, Vehicle, describe_error
 
 ENV_VAR = "SKIDPC_CATALOG"
+#: The fields of ``[catalogue.operation]``: the machine's default hourly cost and payload.
+OPERATION_DEFAULTS = ("operating_cost", "turn_weight")
 _VEHICLE: TypeAdapter[Any] = TypeAdapter(Vehicle)
 
 
@@ -36,6 +38,9 @@ class Machine:
     estimates: dict[str, str] = field(default_factory=dict)
     origin: str = "built-in"
     sources: dict[str, str] = field(default_factory=dict)
+    #: ``[catalogue.operation]``: default ``operating_cost`` ($/hr) and ``turn_weight``
+    #: (lb) of this machine, used when it is compared with others on one trail.
+    operation: dict[str, float] = field(default_factory=dict)
 
     @property
     def kind(self) -> str:
@@ -44,7 +49,8 @@ class Machine:
     def unaccounted_fields(self) -> list[str]:
         """Vehicle fields (``kind`` aside) neither cited in sources nor in estimates."""
         noted = set(self.sources) | set(self.estimates)
-        return [f for f in vehicle_fields(self.vehicle) if f != "kind" and f not in noted]
+        names = vehicle_fields(self.vehicle) + [f"operation.{k}" for k in self.operation]
+        return [f for f in names if f != "kind" and f not in noted]
 
 
 def vehicle_fields(vehicle: dict[str, Any]) -> list[str]:
@@ -64,14 +70,32 @@ def vehicle_fields(vehicle: dict[str, Any]) -> list[str]:
     return names
 
 
+def _operation(meta: dict[str, Any]) -> tuple[dict[str, float], list[str]]:
+    """``[catalogue.operation]``: positive numbers for :data:`OPERATION_DEFAULTS` only."""
+    raw = meta.get("operation", {})
+    if not isinstance(raw, dict):
+        return {}, ["catalogue.operation: must be a table (operating_cost, turn_weight)"]
+    out, problems = {}, []
+    for key, value in raw.items():
+        if key not in OPERATION_DEFAULTS:
+            problems.append(
+                f"catalogue.operation.{key}: unknown; allowed: {', '.join(OPERATION_DEFAULTS)}"
+            )
+        elif isinstance(value, bool) or not isinstance(value, int | float) or value <= 0:
+            problems.append(f"catalogue.operation.{key} = {value!r}: must be a positive number")
+        else:
+            out[str(key)] = float(value)
+    return out, problems
+
+
 def _notes(
-    meta: dict[str, Any], table: str, vehicle: dict[str, Any]
+    meta: dict[str, Any], table: str, vehicle: dict[str, Any], operation: dict[str, float]
 ) -> tuple[dict[str, str], list[str]]:
     """``[catalogue.<table>]`` as field -> text, with a problem per key naming no field."""
     raw = meta.get(table, {})
     if not isinstance(raw, dict):
         return {}, [f'catalogue.{table}: must be a table of field = "text"']
-    known = set(vehicle_fields(vehicle))
+    known = set(vehicle_fields(vehicle)) | {f"operation.{k}" for k in operation}
     problems = [
         f"catalogue.{table}.{key}: names no field of this [vehicle] table"
         for key in raw
@@ -111,15 +135,16 @@ def _parse(path: Path, origin: str) -> Machine:
             located = {**err, "loc": ("vehicle", *err["loc"])}
             lines.append(describe_error(located, raw))
         raise ScenarioError(str(path), lines) from None
-    sources, bad_sources = _notes(meta, "sources", vehicle)
-    estimates, bad_estimates = _notes(meta, "estimates", vehicle)
+    operation, bad_operation = _operation(meta)
+    sources, bad_sources = _notes(meta, "sources", vehicle, operation)
+    estimates, bad_estimates = _notes(meta, "estimates", vehicle, operation)
     both = [
         f"catalogue.sources.{key}: also in catalogue.estimates; a figure is either cited or estimated"
         for key in sources
         if key in estimates
     ]
-    if bad_sources or bad_estimates or both:
-        raise ScenarioError(str(path), bad_sources + bad_estimates + both)
+    if bad_operation or bad_sources or bad_estimates or both:
+        raise ScenarioError(str(path), bad_operation + bad_sources + bad_estimates + both)
     return Machine(
         name=meta["name"],
         label=str(meta.get("label", meta["name"])),
@@ -128,6 +153,7 @@ def _parse(path: Path, origin: str) -> Machine:
         estimates=estimates,
         origin=origin,
         sources=sources,
+        operation=operation,
     )
 
 
@@ -138,7 +164,9 @@ def markdown_table(machines: dict[str, Machine]) -> str:
     """
 
     def fields(names: list[str]) -> str:
-        return ", ".join(f"`{n}`" for n in names) or "none"
+        # the [vehicle] figures; the comparison defaults (operation.*) are listed by
+        # `skidpc vehicles show` and the JSON
+        return ", ".join(f"`{n}`" for n in names if not n.startswith("operation.")) or "none"
 
     ordered = sorted(machines.values(), key=lambda m: (m.kind, m.name))
     lines = [
@@ -210,6 +238,8 @@ def catalogue_json(machines: dict[str, Machine]) -> list[dict[str, Any]]:
             "sources": m.sources,
             "estimates": m.estimates,
             "origin": m.origin,
+            "operating_cost": m.operation.get("operating_cost"),
+            "turn_weight_lb": m.operation.get("turn_weight"),
         }
         for m in machines.values()
     ]

@@ -158,16 +158,36 @@ def rut_curve_table(
 
 
 def comparison_table(comparison: Comparison, title: str) -> Table:
-    """Machines side by side, one column each; the best value of a row marked ``*``."""
-    table = Table(title=f"{title}: machines compared (* best)", title_justify="left")
+    """Machines side by side, one column each: first what each was run with (hourly cost
+    and turn weight, ``est.`` for a catalogue estimate), then the results, the best value
+    of a row marked ``*``; a rut limit not reached is ``> 500``."""
+    table = Table(
+        title=f"{title}: machines compared (* best)",
+        title_justify="left",
+        caption=comparison.winner,
+        caption_justify="left",
+    )
     table.add_column("Quantity")
     table.add_column("Unit")
     for name in comparison.machines:
         table.add_column(name, justify="right")
+    if comparison.settings:
+        weight = label("weight", comparison.trails[0].scenario.units)
+        for attr, quantity, unit, dec in (
+            ("operating_cost", "Operating cost", "$/hr", 2),
+            ("turn_weight", "Turn weight", weight, 0),
+        ):
+            cells = []
+            for s in comparison.settings:
+                v = getattr(s, attr)
+                est = " est." if s.origin.get(attr) == "catalogue estimate" else ""
+                cells.append(f"{fmt(v, dec)}{est}")
+            table.add_row(quantity, unit, *cells, style="dim")
     for row in comparison.rows:
+        dec = 0 if row.unit == "trips" else 2 if row.unit[0] == "$" or "/hr" in row.unit else 1
         cells = []
-        for i, v in enumerate(row.values):
-            text = "—" if v is None else (f"{v:,.0f}" if row.unit == "trips" else f"{v:,.3f}")
+        for i in range(len(row.values)):
+            text = row.text(i, dec)
             cells.append(f"[bold green]{text} *[/]" if i in row.best else text)
         table.add_row(row.quantity, row.unit, *cells)
     return table
@@ -228,3 +248,118 @@ def max_load_table(found: MaxLoad, units: UnitSystem, title: str) -> Table:
     for s in found.segments:
         row(f"Segment {s.index}", s.turn_weight, s.binding, s.min_turn_weight, s.contiguous)
     return table
+
+
+# --------------------------------------------------------------------------- uncertainty
+if TYPE_CHECKING:  # pragma: no cover
+    from .uncertainty import MonteCarloResult, SensitivityResult
+
+
+def _stat_cells(s: Any, decimals: int) -> list[str]:
+    """mean, sd, p5, p50, p95 of a :class:`skidpc.uncertainty.Stats` (— for None)."""
+    if s is None:
+        return ["—"] * 5
+    return [fmt(v, decimals) for v in (s.mean, s.sd, s.p5, s.p50, s.p95)]
+
+
+def _mc_inputs(result: MonteCarloResult) -> Table:
+    table = Table(title="Distributions", title_justify="left")
+    for head in ("Field", "Distribution", "Truncated to"):
+        table.add_column(head)
+    for path, d in result.distributions.items():
+        table.add_row(path, d.describe(), d.interval())
+    if result.distributions.correlate_segments:
+        table.caption = "correlate_segments: each field's segments drawn at one quantile"
+    return table
+
+
+def _mc_segments(result: MonteCarloResult) -> Table:
+    from .uncertainty.montecarlo import DIRECTION_FIELDS
+
+    u = result.units
+    table = Table(title="Segments: mean (p5 – p95) over the successful draws", title_justify="left")
+    table.add_column("Seg", justify="right")
+    units = {"speed": label("speed", u), "slip": ""}
+    for direction in ("loaded", "unloaded"):
+        for name in DIRECTION_FIELDS:
+            table.add_column(
+                f"{name.capitalize()} {direction} {units[name]}".strip(), justify="right"
+            )
+    table.add_column("Rut round trips p50", justify="right")
+    table.add_column("Fails here", justify="right")
+
+    def cell(s: Any, dec: int) -> str:
+        return "—" if s is None else f"{s.mean:.{dec}f} ({s.p5:.{dec}f} – {s.p95:.{dec}f})"
+
+    for seg in result.segments:
+        cells = [
+            cell(getattr(seg, d)[n], 2 if n == "speed" else 4)
+            for d in ("loaded", "unloaded")
+            for n in DIRECTION_FIELDS
+        ]
+        rut = "—" if seg.rut_passes is None else f"{seg.rut_passes.p50:.0f}"
+        if seg.rut_passes is not None and seg.rut_passes.p50 >= MAX_ROUND_TRIPS:
+            rut = f"> {MAX_ROUND_TRIPS}"
+        table.add_row(str(seg.index), *cells, rut, f"{seg.failure_probability:.1%}")
+    return table
+
+
+def mc_render(result: MonteCarloResult, source: str = "") -> Group:
+    """A Monte Carlo result (:class:`skidpc.uncertainty.MonteCarloResult`) for a console:
+    the distributions, the failure probability by code and segment, the summary's and
+    the segments' statistics."""
+    from .uncertainty.montecarlo import summary_label
+
+    head = Text(
+        f"{result.title or source}\nMonte Carlo: {result.draws:,} draws, seed {result.seed}, "
+        f"{result.units.upper()} units",
+        style="bold",
+    )
+    parts: list[Any] = [head, _mc_inputs(result)]
+    fails = Table(
+        title=f"Failure probability {result.failure_probability:.2%}", title_justify="left"
+    )
+    for col in ("Code", "Segment", "Probability", "Draws"):
+        fails.add_column(col, justify="left" if col == "Code" else "right")
+    for f in result.failures:
+        seg = "—" if f.segment is None else str(f.segment)
+        fails.add_row(f.code, seg, f"{f.probability:.2%}", f"{f.count:,}")
+    parts.append(fails if result.failures else Text("No draw failed.", style="green"))
+    summary = Table(title="Summary over the successful draws", title_justify="left")
+    for col in ("Quantity", "Unit", "Mean", "SD", "P5", "P50", "P95"):
+        summary.add_column(col, justify="left" if col in ("Quantity", "Unit") else "right")
+    for name, stats in result.summary.items():
+        title, unit, dec = summary_label(name, result.units)
+        summary.add_row(title, unit, *_stat_cells(stats, dec))
+    parts += [summary, _mc_segments(result)]
+    return Group(*parts)
+
+
+def sensitivity_render(result: SensitivityResult, source: str = "") -> Group:
+    """A sensitivity result (:class:`skidpc.uncertainty.SensitivityResult`), inputs
+    ranked by importance (Sobol ST, Morris μ*, or the tornado's swing)."""
+    from .uncertainty.montecarlo import summary_label
+
+    quantity = result.output
+    unit = ""
+    if quantity != "failure":
+        name, unit, _ = summary_label(quantity, result.units)
+    base = "—" if result.base is None else f"{result.base:.6g}"
+    head = Text(
+        f"{result.title or source}\nSensitivity ({result.method}) of {quantity}"
+        f"{f' [{unit}]' if unit else ''}: central value {base}; {result.rows:,} rows "
+        f"evaluated, {result.failure_share:.1%} failing",
+        style="bold",
+    )
+    table = Table(title="Inputs by importance", title_justify="left")
+    table.add_column("Rank", justify="right")
+    table.add_column("Input")
+    keys = list(result.inputs[0].indices) if result.inputs else []
+    for k in keys:
+        table.add_column(k, justify="right")
+    for rank, row in enumerate(result.inputs, start=1):
+        table.add_row(str(rank), row.input, *(fmt(v, 4) for v in row.indices.values()))
+    parts: list[Any] = [head, table]
+    if result.note:
+        parts.append(Text(f"note: {result.note}", style="yellow"))
+    return Group(*parts)

@@ -48,6 +48,7 @@ from ..scenario import (
     scenario_json_schema,
     vehicle_from_us,
 )
+from . import trust
 from .middleware import (
     MAX_BODY_BYTES,
     PROBLEM,
@@ -133,6 +134,7 @@ def create_app(catalog: list[Path] | None = None) -> FastAPI:
     register_catalogue(app, machines)
     register_conversion(app, scenario_of, machines, preset)
     register_files(app, scenario_of)
+    trust.register(app, machines)  # /api/check, kind defaults, drafts, fair compare
     return app
 
 

@@ -1,0 +1,245 @@
+"""Plausibility of a scenario: values and combinations that are valid but unlikely.
+
+The schema refuses what cannot be computed (a negative weight, a slope beyond 100 %);
+this module warns about what can be computed but is probably a slip: a tire inflated to
+20 kPa in a scenario whose ``units = "si"`` (20 psi was meant), a cone index of 150 kPa,
+a forwarder dragging its logs behind an arch. Nothing here refuses a scenario: every
+finding is a :class:`skidpc.results.Diagnostic` of severity ``warning``:
+
+- ``implausible_value``: a number outside its field's plausible range in the scenario's
+  unit system, naming the field path (``segment[2].cone_index``), the value, the range
+  and, where the value would be plausible in the other system, ``did you mean units =
+  "us"?``;
+- ``implausible_combination``: fields that make no physical sense together.
+
+The plausible ranges are declared once per field, in :data:`PLAUSIBLE`, for both unit
+systems (round numbers in each, not conversions of each other). ``0`` in an optional
+field that reads 0 as "the default" (``min_speed``, ``max_speed``, ``workpace``,
+``skid_resistance``) is never flagged.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+from dataclasses import dataclass
+from typing import Any
+
+from .results import Diagnostic
+from .scenario import Scenario, scenario_in_units
+from .units import UNIT_LABELS, UnitSystem
+
+__all__ = ["PLAUSIBLE", "Range", "check", "plausibility_warnings"]
+
+
+@dataclass(frozen=True)
+class Range:
+    """The plausible values of one field: ``us`` and ``si`` as (low, high), inclusive;
+    ``si`` None when the field has the same unit in both systems."""
+
+    us: tuple[float, float]
+    si: tuple[float, float] | None = None
+
+    def bounds(self, system: UnitSystem) -> tuple[float, float]:
+        return self.si if system == "si" and self.si is not None else self.us
+
+    @property
+    def same_in_both(self) -> bool:
+        return self.si is None
+
+
+#: (section, field) → plausible range; sections as :data:`skidpc.scenario.FIELD_QUANTITIES`
+#: (``vehicle``, ``tires``, ``gears``, ``brakes``, ``bogie_tracks``, ``operation``,
+#: ``segment``). Machines of the classes SkidPC 2000 models, from small cable skidders to
+#: large eight-wheel forwarders and D6-class crawlers, fall well inside every range.
+PLAUSIBLE: dict[tuple[str, str], Range] = {
+    ("vehicle", "weight"): Range((5_000, 150_000), (2_300, 68_000)),
+    ("vehicle", "engine_power"): Range((40, 450), (30, 340)),
+    ("vehicle", "driveline_efficiency"): Range((50, 95)),
+    ("vehicle", "cg_height"): Range((15, 120), (40, 300)),
+    ("vehicle", "hitch_height"): Range((10, 150), (25, 380)),
+    ("vehicle", "min_speed"): Range((0.3, 5), (0.5, 8)),
+    ("vehicle", "max_speed"): Range((2, 25), (3, 40)),
+    ("vehicle", "wheelbase"): Range((60, 320), (150, 800)),
+    ("vehicle", "ballast_per_front_wheel"): Range((0, 5_000), (0, 2_300)),
+    ("vehicle", "track_length"): Range((40, 200), (100, 500)),
+    ("vehicle", "track_width"): Range((10, 40), (25, 100)),
+    ("vehicle", "grouser_height"): Range((0.5, 4), (1.3, 10)),
+    ("vehicle", "shoe_area"): Range((40, 600), (250, 3_900)),
+    ("vehicle", "road_wheel_diameter"): Range((4, 30), (10, 75)),
+    ("vehicle", "min_clearance"): Range((6, 30), (15, 75)),
+    ("tires", "diameter"): Range((30, 90), (75, 230)),
+    ("tires", "width"): Range((10, 45), (25, 115)),
+    ("tires", "rim_diameter"): Range((15, 42), (38, 107)),
+    ("tires", "ply_rating"): Range((4, 40)),
+    ("tires", "front_inflation"): Range((10, 60), (70, 400)),
+    ("tires", "rear_inflation"): Range((10, 60), (70, 400)),
+    ("tires", "front_rated_load"): Range((2_000, 40_000), (900, 18_000)),
+    ("tires", "rear_rated_load"): Range((2_000, 40_000), (900, 18_000)),
+    ("gears", "speed"): Range((0.5, 12), (0.8, 20)),
+    ("gears", "drawbar_pull"): Range((1_000, 80_000), (450, 36_000)),
+    ("brakes", "brake_power"): Range((5, 400), (4, 300)),
+    ("bogie_tracks", "width"): Range((15, 45), (38, 115)),
+    ("bogie_tracks", "contact_length"): Range((30, 150), (75, 380)),
+    ("operation", "turn_weight"): Range((500, 60_000), (230, 27_000)),
+    ("operation", "log_length"): Range((8, 120), (2.5, 37)),
+    ("operation", "workpace"): Range((40, 100)),
+    ("operation", "terminal_time"): Range((2, 90)),
+    ("operation", "delay"): Range((0, 50)),
+    ("operation", "operating_cost"): Range((20, 500)),
+    ("operation", "weight_per_mbf"): Range((4_000, 20_000), (1_800, 9_000)),
+    ("operation", "weight_per_ccf"): Range((2_500, 8_000), (1_100, 3_600)),
+    ("operation", "stopping_distance"): Range((3, 200), (1, 60)),
+    ("segment", "distance"): Range((10, 5_000), (3, 1_500)),
+    ("segment", "slope"): Range((-60, 60)),
+    ("segment", "cone_index"): Range((30, 1_000), (200, 7_000)),
+    ("segment", "slash"): Range((0, 50), (0, 110)),
+    ("segment", "max_rut_depth"): Range((1, 30), (2.5, 75)),
+}
+
+#: Fields whose 0 means "the default" (never implausible).
+ZERO_IS_DEFAULT = {
+    ("vehicle", "min_speed"),
+    ("vehicle", "max_speed"),
+    ("operation", "workpace"),
+    ("operation", "turn_weight"),  # an empty run, as the maximum-load search does
+}
+
+
+def _unit(section: str, name: str, system: UnitSystem) -> str:
+    from .scenario import FIELD_QUANTITIES
+
+    kind = FIELD_QUANTITIES.get((section, name))
+    if kind is None:
+        return ""
+    us, si = UNIT_LABELS.get(kind, ("", ""))
+    return us if system == "us" else si
+
+
+def _fields(data: dict[str, Any]) -> Iterator[tuple[str, str, str, int | None, Any]]:
+    """(section, field, path, segment, value) of every number of a scenario's data."""
+    vehicle = data.get("vehicle", {})
+    for name, value in vehicle.items():
+        if isinstance(value, dict):
+            for sub, v in value.items():
+                yield name, sub, f"vehicle.{name}.{sub}", None, v
+        elif name == "gears" and isinstance(value, list):
+            for i, gear in enumerate(value, 1):
+                for sub, v in gear.items():
+                    yield "gears", sub, f"vehicle.gears[{i}].{sub}", None, v
+        else:
+            yield "vehicle", name, f"vehicle.{name}", None, value
+    for name, value in data.get("operation", {}).items():
+        yield "operation", name, f"operation.{name}", None, value
+    for i, seg in enumerate(data.get("segment", []), 1):
+        for name, value in seg.items():
+            yield "segment", name, f"segment[{i}].{name}", i, value
+
+
+def _num(v: float) -> str:
+    return f"{v:,.6g}"
+
+
+def value_warnings(data: dict[str, Any], system: UnitSystem) -> list[Diagnostic]:
+    """``implausible_value`` warnings for a scenario's data in its own ``system``."""
+    other: UnitSystem = "us" if system == "si" else "si"
+    out = []
+    for section, name, path, segment, value in _fields(data):
+        rng = PLAUSIBLE.get((section, name))
+        if rng is None or isinstance(value, bool) or not isinstance(value, int | float):
+            continue
+        if value == 0 and (section, name) in ZERO_IS_DEFAULT:
+            continue
+        low, high = rng.bounds(system)
+        if low <= value <= high:
+            continue
+        unit = _unit(section, name, system)
+        shown = f"{_num(value)} {unit}".strip()
+        message = (
+            f"{path} = {shown} is outside the plausible range "
+            f"{_num(low)} to {_num(high)} {unit}".rstrip()
+        )
+        suggestion = "check the value (the run uses it as given)"
+        if not rng.same_in_both:
+            o_low, o_high = rng.bounds(other)
+            if o_low <= value <= o_high:
+                o_unit = _unit(section, name, other)
+                message += (
+                    f"; did you mean units = {other!r}? ({_num(value)} {o_unit} is plausible)"
+                )
+                suggestion = f'if the numbers are in {other.upper()} units, set units = "{other}"'
+        out.append(
+            Diagnostic(
+                severity="warning",
+                code="implausible_value",
+                segment=segment,
+                message=message.replace("'", '"'),
+                suggestion=suggestion,
+            )
+        )
+    return out
+
+
+def combination_warnings(sc: Scenario) -> list[Diagnostic]:
+    """``implausible_combination`` warnings: fields that make no physical sense together."""
+    kind = sc.kind
+    op = sc.operation
+    found: list[tuple[str, str]] = []
+    if kind == "forwarder" and sc.suspension == "dragged":
+        found.append(
+            (
+                'a forwarder carries its load: operation.suspension = "dragged" drags the logs',
+                'leave operation.suspension empty (a forwarder: "full") or pick a skidder',
+            )
+        )
+    if kind == "forwarder" and op.arch:
+        found.append(
+            (
+                "a forwarder has no arch or fairlead: operation.arch = true",
+                "set operation.arch = false",
+            )
+        )
+    if kind in ("rubber_tired_skidder", "tracked_skidder") and sc.suspension == "full":
+        found.append(
+            (
+                f'a {kind.replace("_", " ")} skids its logs: operation.suspension = "full" '
+                "carries the whole turn clear of the ground",
+                'use "dragged", or a forwarder or clambunk skidder to carry the load',
+            )
+        )
+    per_mbf = getattr(op, "weight_per_mbf", None)
+    per_ccf = getattr(op, "weight_per_ccf", None)
+    if per_mbf is not None and per_ccf is not None and per_ccf >= per_mbf:
+        found.append(
+            (
+                "operation.weight_per_ccf is not below operation.weight_per_mbf: 100 cubic feet "
+                "of logs weigh less than 1,000 board feet (about 1.6 to 2.5 CCF)",
+                "check the two weights (are they swapped?)",
+            )
+        )
+    if op.turn_weight > 2 * sc.vehicle.weight:
+        found.append(
+            (
+                "operation.turn_weight is more than twice the machine's weight (vehicle.weight)",
+                "check the turn weight and the machine weight, and their units",
+            )
+        )
+    return [
+        Diagnostic(
+            severity="warning",
+            code="implausible_combination",
+            segment=None,
+            message=m,
+            suggestion=s,
+        )
+        for m, s in found
+    ]
+
+
+def plausibility_warnings(sc: Scenario) -> list[Diagnostic]:
+    """Every plausibility warning of a valid scenario: implausible values (in the
+    scenario's own units), then implausible combinations."""
+    return value_warnings(scenario_in_units(sc, sc.units), sc.units) + combination_warnings(sc)
+
+
+#: The short name the analysis and the commands call.
+check = plausibility_warnings

@@ -1,0 +1,174 @@
+"""The page's endpoints for numbers a forester can trust at a glance (issue 12).
+
+- ``POST /api/check``: validation as you type. Always 200 (a scenario with problems is
+  an answer, not an HTTP error, so the browser logs nothing): ``{"ok", "problems",
+  "warnings"}``; the warnings are :mod:`skidpc.plausibility`'s, for a valid scenario.
+- ``GET /api/kind-defaults/{kind}``: what the page loads when the vehicle kind changes:
+  that kind's template scenario (``skidpc new --kind``), its first catalogue machine and
+  that machine's hourly cost and payload, in the asked units.
+- ``POST /api/draft/toml``: any scenario, valid or not, as TOML, the problems as
+  comments at the top (a draft to finish later).
+- ``POST /api/draft/open``: a TOML or JSON file's scenario with its problems (200 when
+  the text parses; the page opens it and marks the faulty fields).
+- ``POST /api/compare/machines``: a fair comparison: each machine with its own hourly
+  cost and turn weight (given per machine, else the catalogue's), the rows with their
+  display texts ("> 500"), the best marked and the winner in one line.
+
+:func:`register` adds them to the app (one call in :func:`skidpc.web.app.create_app`).
+"""
+
+from __future__ import annotations
+
+import json
+import tomllib
+from typing import Any, Literal
+
+import tomli_w
+from fastapi import FastAPI, Request
+from fastapi.responses import Response
+from pydantic import BaseModel, ConfigDict, Field
+from starlette.exceptions import HTTPException as StarletteHTTPException
+
+from ..api import load
+from ..catalogue import Machine
+from ..compare import compare, machine_operation, with_machine
+from ..plausibility import plausibility_warnings
+from ..scenario import ScenarioError
+from ..templates import KIND_MODELS, scenario_template
+from .middleware import ScenarioProblemError
+
+Units = Literal["us", "si"]
+
+
+class MachineChoice(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+    preset: str
+    operating_cost: float | None = Field(None, gt=0)
+    turn_weight: float | None = Field(None, ge=0)
+
+
+class FairCompareRequest(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+    scenario: dict[str, Any]
+    machines: list[MachineChoice] = Field(min_length=2, max_length=8)
+    units: Units | None = None
+
+
+def check_json(raw: Any, preset: Any) -> dict[str, Any]:
+    """``{"ok", "problems", "warnings"}`` of a scenario's data (never raises)."""
+    if not isinstance(raw, dict):
+        return {"ok": False, "problems": ["the scenario must be a JSON object"], "warnings": []}
+    try:
+        sc = load(raw, preset)
+    except ScenarioError as exc:
+        return {"ok": False, "problems": list(exc.problems), "warnings": []}
+    warnings = [d.model_dump() for d in plausibility_warnings(sc)]
+    return {"ok": True, "problems": [], "warnings": warnings}
+
+
+def draft_toml(raw: dict[str, Any], problems: list[str]) -> str:
+    """The scenario as TOML, its problems as comments at the top."""
+    head = ""
+    if problems:
+        lines = ["# DRAFT — this scenario does not run yet; fix:"]
+        lines += [f"#   {p}" for p in problems]
+        head = "\n".join(lines) + "\n\n"
+    return head + tomli_w.dumps(_plain(raw))
+
+
+def _plain(value: Any) -> Any:
+    """JSON data TOML can write: null dropped, lists and tables kept."""
+    if isinstance(value, dict):
+        return {str(k): _plain(v) for k, v in value.items() if v is not None}
+    if isinstance(value, list):
+        return [_plain(v) for v in value if v is not None]
+    return value
+
+
+def register(app: FastAPI, machines: dict[str, Machine]) -> None:
+    """Add the endpoints of this module to ``app``; ``machines`` is the app's catalogue."""
+
+    def preset(name: str) -> dict[str, Any] | None:
+        m = machines.get(name)
+        return dict(m.vehicle) if m else None
+
+    @app.post("/api/check", summary="Validate as you type: 200 with problems and warnings")
+    async def api_check(request: Request) -> dict[str, Any]:
+        try:
+            raw = json.loads(await request.body())
+        except (json.JSONDecodeError, UnicodeDecodeError):
+            return {"ok": False, "problems": ["the body is not JSON"], "warnings": []}
+        return check_json(raw, preset)
+
+    @app.get("/api/kind-defaults/{kind}", summary="A vehicle kind's defaults for the page")
+    async def api_kind_defaults(kind: str, units: Units = "us") -> dict[str, Any]:
+        if kind not in KIND_MODELS:
+            raise StarletteHTTPException(404, f"no vehicle kind {kind!r}")
+        scenario = tomllib.loads(scenario_template(kind, units))
+        first = next((m for m in machines.values() if m.kind == kind), None)
+        operation: dict[str, float] = {}
+        if first is not None:
+            operation, _ = machine_operation(first.operation, units)
+            scenario["operation"].update(operation)
+        return {
+            "kind": kind,
+            "units": units,
+            "scenario": scenario,
+            "machine": first.name if first else None,
+            "operation": operation,
+        }
+
+    @app.post("/api/draft/toml", summary="Any scenario as TOML, problems as comments")
+    async def api_draft_toml(request: Request) -> Response:
+        try:
+            raw = json.loads(await request.body())
+        except (json.JSONDecodeError, UnicodeDecodeError):
+            raise ScenarioProblemError(["the body is not JSON"]) from None
+        if not isinstance(raw, dict):
+            raise ScenarioProblemError(["the scenario must be a JSON object"])
+        text = draft_toml(raw, check_json(raw, preset)["problems"])
+        return Response(
+            text,
+            media_type="application/toml",
+            headers={"Content-Disposition": 'attachment; filename="scenario.toml"'},
+        )
+
+    @app.post("/api/draft/open", summary="A file's scenario and its problems")
+    async def api_draft_open(request: Request) -> dict[str, Any]:
+        try:
+            text = (await request.body()).decode("utf-8")
+        except UnicodeDecodeError:
+            raise ScenarioProblemError(["the file is not UTF-8 text"]) from None
+        try:
+            data = json.loads(text) if text.lstrip().startswith("{") else tomllib.loads(text)
+        except (json.JSONDecodeError, tomllib.TOMLDecodeError) as exc:
+            raise ScenarioProblemError([f"neither TOML nor JSON: {exc}"]) from None
+        if not isinstance(data, dict):
+            raise ScenarioProblemError(["the file must hold one scenario (a table)"])
+        return {"scenario": data, **check_json(data, preset)}
+
+    @app.post("/api/compare/machines", summary="Machines compared, each at its own cost")
+    async def api_compare_machines(body: FairCompareRequest) -> dict[str, Any]:
+        unknown = [c.preset for c in body.machines if c.preset not in machines]
+        if unknown:
+            raise ScenarioProblemError(
+                [f"machines: no catalogue machine named {p!r}" for p in unknown]
+            )
+        raw = body.scenario
+        try:
+            sc = load(raw, preset)  # the trail itself must be valid
+            picked, origins = [], []
+            for c in body.machines:
+                op, origin = machine_operation(
+                    machines[c.preset].operation, sc.units, c.operating_cost, c.turn_weight
+                )
+                picked.append((c.preset, with_machine(raw, c.preset, preset, "scenario", op)))
+                origins.append(origin)
+        except ScenarioError as exc:
+            raise ScenarioProblemError(exc.problems) from None
+        result = compare(picked, body.units, origins)
+        out = result.to_dict()
+        for row, data in zip(result.rows, out["rows"], strict=True):
+            dec = 0 if row.unit == "trips" else 2 if row.unit[0] == "$" or "/hr" in row.unit else 1
+            data["texts"] = [row.text(i, dec) for i in range(len(row.values))]
+        return out
