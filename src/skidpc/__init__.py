@@ -23,6 +23,7 @@ if TYPE_CHECKING:
     from .api import load, run, sweep
     from .results import Diagnostic, RunResult
     from .scenario import Scenario, ScenarioError
+    from .uncertainty import UncertainScenario, load_uncertain, monte_carlo, sensitivity, uncertain
 
 _LAZY = {
     "load": "api",
@@ -32,6 +33,11 @@ _LAZY = {
     "ScenarioError": "scenario",
     "RunResult": "results",
     "Diagnostic": "results",
+    "monte_carlo": "uncertainty",
+    "sensitivity": "uncertainty",
+    "load_uncertain": "uncertainty",
+    "uncertain": "uncertainty",
+    "UncertainScenario": "uncertainty",
 }
 __all__ = [
     "__version__",
@@ -42,6 +48,11 @@ __all__ = [
     "ScenarioError",
     "RunResult",
     "Diagnostic",
+    "monte_carlo",
+    "sensitivity",
+    "load_uncertain",
+    "uncertain",
+    "UncertainScenario",
 ]
 
 

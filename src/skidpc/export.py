@@ -452,3 +452,85 @@ def write_workbook(trails: Sequence[Trail], out: Path, unit: Any = None) -> None
         if t.result.rut is not None or t.rut_curves:
             _rut_sheet(wb.create_sheet(f"{prefix}Rut depth"), t)
     wb.save(out)
+
+
+# --------------------------------------------------------------------------- uncertainty
+if TYPE_CHECKING:  # pragma: no cover
+    from .uncertainty import MonteCarloResult
+
+#: Rows of the draws sheet of a Monte Carlo workbook, at most.
+MC_DRAW_ROWS = 100_000
+
+
+def _stats_row(s: Any) -> list[float | None]:
+    return [None] * 5 if s is None else [s.mean, s.sd, s.p5, s.p50, s.p95]
+
+
+def _mc_summary_sheet(ws: Worksheet, result: MonteCarloResult) -> None:
+    from .uncertainty.montecarlo import summary_label
+
+    ws.append([result.title])
+    ws.append(["Draws", result.draws, "Seed", result.seed, "Units", result.units])
+    ws.append(["Failure probability", result.failure_probability])
+    ws.cell(ws.max_row, 2).number_format = "0.00%"
+    ws.append([])
+    _header(ws, ["Quantity", "Unit", "Mean", "SD", "P5", "P50", "P95"])
+    for name, stats in result.summary.items():
+        title, unit, decimals = summary_label(name, result.units)
+        ws.append([f"{title} ({name})", unit, *_stats_row(stats)])
+        for col in range(3, 8):
+            ws.cell(ws.max_row, col).number_format = _number_format(decimals)
+    ws.append([])
+    _header(ws, ["Failure code", "Segment", "Probability", "Draws"])
+    for f in result.failures:
+        ws.append([f.code, f.segment, f.probability, f.count])
+        ws.cell(ws.max_row, 3).number_format = "0.00%"
+    _autosize(ws)
+
+
+def _mc_segments_sheet(ws: Worksheet, result: MonteCarloResult) -> None:
+    from .uncertainty.montecarlo import DIRECTION_FIELDS
+
+    u = result.units
+    head = ["Segment", f"Distance ({label('trail_length', u)})", "Slope (%)", "Fails here"]
+    stats = ("mean", "sd", "p5", "p50", "p95")
+    names = [f"{n} {d}" for d in ("loaded", "unloaded") for n in DIRECTION_FIELDS]
+    names.append("rut round trips")
+    _header(ws, head + [f"{n} {s}" for n in names for s in stats])
+    for seg in result.segments:
+        cells: list[Any] = [seg.index, seg.distance, seg.slope, seg.failure_probability]
+        for d in ("loaded", "unloaded"):
+            for n in DIRECTION_FIELDS:
+                cells += _stats_row(getattr(seg, d)[n])
+        cells += _stats_row(seg.rut_passes)
+        ws.append(cells)
+    _autosize(ws, maximum=24)
+
+
+def write_mc_workbook(result: MonteCarloResult, out: Path) -> None:
+    """A Monte Carlo result (:class:`skidpc.uncertainty.MonteCarloResult`) as a workbook:
+    the summary statistics and failures, the segments' statistics, the distributions
+    and one row per draw (its inputs, outcome and summary; the first
+    :data:`MC_DRAW_ROWS`)."""
+    from openpyxl import Workbook
+
+    wb = Workbook()
+    ws = wb.active
+    assert ws is not None
+    ws.title = "Monte Carlo"
+    _mc_summary_sheet(ws, result)
+    _mc_segments_sheet(wb.create_sheet("Segments"), result)
+    dist = wb.create_sheet("Distributions")
+    _header(dist, ["Field", "Distribution", "Lower", "Upper", "Central"])
+    for path, d in result.distributions.items():
+        lower, upper = (v if np.isfinite(v) else None for v in (d.lower, d.upper))
+        dist.append([path, d.describe(), lower, upper, d.central])
+    _autosize(dist)
+    draws = wb.create_sheet("Draws")
+    frame = result.frame().head(MC_DRAW_ROWS)
+    _header(draws, ["draw", *frame.columns])
+    for i, row in enumerate(frame.itertuples(index=False), start=1):
+        draws.append(
+            [i, *(None if isinstance(v, float) and not np.isfinite(v) else v for v in row)]
+        )
+    wb.save(out)

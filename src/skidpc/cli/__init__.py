@@ -23,6 +23,7 @@ from .maxload import maxload_command
 from .profile import profile_command
 from .run import run_command, rut_command, schema_command, validate_command
 from .serve import serve_command
+from .uncertainty import mc_command, sensitivity_command
 from .vehicles import new_command, vehicles_app
 
 __all__ = ["EXIT_INVALID", "EXIT_MODEL_ERROR", "EXIT_OK", "app"]
@@ -68,5 +69,7 @@ app.command("profile")(profile_command)
 app.command("compare")(compare_command)
 app.command("unit")(unit_command)
 app.command("serve")(serve_command)
+app.command("mc")(mc_command)
+app.command("sensitivity")(sensitivity_command)
 app.command("new")(new_command)
 app.add_typer(vehicles_app, name="vehicles")

@@ -3,12 +3,14 @@
 from __future__ import annotations
 
 import json
+import logging
 import tomllib
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any, Literal
 
 from .convert import vehicle_from_us
+from .distributions import Distributions, split_distributions
 from .errors import ScenarioError
 from .schema import Scenario
 from .validate import validate_scenario
@@ -62,12 +64,33 @@ def load_scenario(path: str | Path, preset_resolver: Any = None) -> Scenario:
     """Read and validate a scenario file (TOML or JSON), in the file's own units.
 
     ``preset_resolver(name) -> dict`` supplies the catalogue machine a ``vehicle.preset``
-    names; its fields are overridden by the file's.
+    names; its fields are overridden by the file's. A file with distributions
+    (:mod:`.distributions`) gives its central scenario, and a note on the ``skidpc``
+    logger says so (``skidpc.load_uncertain`` keeps the distributions).
     """
+    scenario, found = load_uncertain_file(path, preset_resolver)
+    if len(found):
+        logging.getLogger("skidpc").warning(
+            "%s: %d field%s given as distributions (%s); this run uses their central "
+            "values (mean, mode or midpoint); 'skidpc mc' draws them",
+            path,
+            len(found),
+            "s" if len(found) != 1 else "",
+            ", ".join(list(found)[:3]) + (", ..." if len(found) > 3 else ""),
+        )
+    return scenario
+
+
+def load_uncertain_file(
+    path: str | Path, preset_resolver: Any = None
+) -> tuple[Scenario, Distributions]:
+    """A scenario file's central scenario and its distributions (planning.md §1): each
+    distribution replaced by its central value before validation, presets merged first."""
     raw = read_raw(Path(path))
     if preset_resolver is not None:
         raw = apply_preset(raw, preset_resolver, str(path))
-    return validate_scenario(raw, str(path))
+    raw, found = split_distributions(raw, str(path))
+    return validate_scenario(raw, str(path)), found
 
 
 def apply_preset(raw: Any, resolver: Any, source: str) -> Any:

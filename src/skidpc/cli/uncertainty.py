@@ -1,0 +1,232 @@
+"""``skidpc mc`` (Monte Carlo) and ``skidpc sensitivity`` (planning.md §2–3).
+
+NumPy, SciPy, SALib, rich, openpyxl and matplotlib are imported inside the commands.
+"""
+
+from __future__ import annotations
+
+import io
+import sys
+import time
+from enum import StrEnum
+from pathlib import Path
+from typing import TYPE_CHECKING, Annotated, Any
+
+import typer
+
+from .common import EXIT_OK, CatalogOption, Units, console, emit, fail_invalid, lazy_resolver
+
+if TYPE_CHECKING:  # pragma: no cover
+    from rich.progress import Progress
+
+    from ..uncertainty import UncertainScenario
+
+
+class McFormat(StrEnum):
+    table = "table"
+    json = "json"
+    xlsx = "xlsx"
+
+
+class TextFormat(StrEnum):
+    table = "table"
+    json = "json"
+
+
+class Method(StrEnum):
+    sobol = "sobol"
+    morris = "morris"
+    oat = "oat"
+
+
+PlotOption = Annotated[
+    Path | None,
+    typer.Option("--plot", help="Draw the charts to a .png, .svg or .pdf file."),
+]
+SeedOption = Annotated[
+    int, typer.Option("--seed", min=0, help="Seed of the draws (the same seed, the same numbers).")
+]
+UnitsOption = Annotated[
+    Units | None, typer.Option("--units", help="Units of the output (default: the scenario's).")
+]
+
+
+def _load(file: Path, catalog: list[Path] | None) -> UncertainScenario:
+    """The scenario with its distributions; exit 2 when invalid or without any."""
+    from ..scenario import ScenarioError
+    from ..uncertainty import load_uncertain
+
+    try:
+        unc = load_uncertain(file, lazy_resolver(catalog))
+    except ScenarioError as exc:
+        raise fail_invalid(exc.report()) from None
+    if not len(unc.distributions):
+        raise fail_invalid(
+            f"{file}: no field is a distribution; write one as "
+            'cone_index = { dist = "normal", mean = 150, sd = 30 } (docs/uncertainty.md)'
+        )
+    return unc
+
+
+def _check_plot(plot: Path | None) -> None:
+    if plot is not None and plot.suffix.lower() not in (".png", ".svg", ".pdf"):
+        raise fail_invalid(f"--plot {plot}: use a .png, .svg or .pdf file name")
+
+
+def _write(write: Any, out: Path) -> None:
+    try:
+        write(out)
+    except OSError as exc:
+        raise fail_invalid(f"{out}: cannot write ({exc.strerror})") from None
+
+
+class _Bar:
+    """A rich progress bar on a terminal (stderr), shown once the run looks like taking
+    more than about a second (estimated from the first chunks)."""
+
+    def __init__(self) -> None:
+        self.start = time.perf_counter()
+        self.enabled = sys.stderr.isatty()
+        self.progress: Progress | None = None
+        self.task: Any = None
+
+    def __call__(self, done: int, total: int) -> None:
+        if not self.enabled or done >= total and self.progress is None:
+            return
+        if self.progress is None:
+            elapsed = time.perf_counter() - self.start
+            if elapsed * total / done < 1.0:
+                return
+            from rich.progress import Progress
+
+            self.progress = Progress(console=console(stderr=True), transient=True)
+            self.progress.start()
+            self.task = self.progress.add_task("Monte Carlo draws", total=total)
+        self.progress.update(self.task, completed=done)
+
+    def close(self) -> None:
+        if self.progress is not None:
+            self.progress.stop()
+
+
+def _text(render: Any, output: Path | None) -> None:
+    """Print a rich renderable, or write it as text to ``output``."""
+    from rich.console import Console
+
+    if output is None:
+        console().print(render)
+        return
+    out = Console(file=io.StringIO(), width=200, highlight=False)
+    out.print(render)
+    assert isinstance(out.file, io.StringIO)
+    emit(out.file.getvalue(), output)
+
+
+def mc_command(
+    file: Annotated[Path, typer.Argument(help="Scenario file with distributions.")],
+    draws: Annotated[int, typer.Option("--draws", min=1, help="Number of draws.")] = 1000,
+    seed: SeedOption = 1,
+    units: UnitsOption = None,
+    fmt: Annotated[
+        McFormat | None,
+        typer.Option("--format", help="table, json or xlsx (default: xlsx when -o ends in .xlsx)."),
+    ] = None,
+    output: Annotated[
+        Path | None,
+        typer.Option("-o", "--output", help="Write to this file instead of the terminal."),
+    ] = None,
+    plot: PlotOption = None,
+    catalog: CatalogOption = None,
+) -> None:
+    """Monte Carlo: draw the scenario's distributions N times, each draw a full analysis
+    (through the array path); failure probability by code and segment, and mean, sd, p5,
+    p50, p95 of the summary and of each segment's speeds, slips and rut round trips."""
+    from ..uncertainty import monte_carlo
+
+    if fmt is None:
+        fmt = McFormat.xlsx if output and output.suffix.lower() == ".xlsx" else McFormat.table
+    if fmt is McFormat.xlsx and (output is None or output.suffix.lower() != ".xlsx"):
+        raise fail_invalid("--format xlsx needs -o FILE.xlsx")
+    _check_plot(plot)
+    unc = _load(file, catalog)
+    bar = _Bar()
+    try:
+        result = monte_carlo(unc, draws, seed, units=units.value if units else None, progress=bar)
+    finally:
+        bar.close()
+    if plot is not None:
+        from ..plotting import plot_mc
+
+        _write(lambda out: plot_mc(result, out), plot)
+    if fmt is McFormat.json:
+        emit(result.to_json() + "\n", output)
+    elif fmt is McFormat.xlsx:
+        from ..export import write_mc_workbook
+
+        assert output is not None
+        _write(lambda out: write_mc_workbook(result, out), output)
+    else:
+        from ..report import mc_render
+
+        _text(mc_render(result, str(file)), output)
+    raise typer.Exit(EXIT_OK)
+
+
+def sensitivity_command(
+    file: Annotated[Path, typer.Argument(help="Scenario file with distributions.")],
+    method: Annotated[
+        Method, typer.Option("--method", help="sobol, morris or oat (tornado).")
+    ] = Method.sobol,
+    quantity: Annotated[
+        str,
+        typer.Option(
+            "--output", help="A summary field (e.g. cost_per_mbf) or 'failure' (1 where it fails)."
+        ),
+    ] = "production_mbf_per_hour",
+    samples: Annotated[
+        int | None,
+        typer.Option(
+            "--samples",
+            min=1,
+            help="Sobol base samples N (a power of 2, default 512) or Morris trajectories (50).",
+        ),
+    ] = None,
+    seed: SeedOption = 1,
+    units: UnitsOption = None,
+    fmt: Annotated[TextFormat, typer.Option("--format", help="table or json.")] = TextFormat.table,
+    out: Annotated[
+        Path | None, typer.Option("-o", "--file", help="Write to this file instead.")
+    ] = None,
+    plot: PlotOption = None,
+    catalog: CatalogOption = None,
+) -> None:
+    """Which input matters: Sobol (first-order and total indices), Morris (mu*, sigma)
+    or a one-at-a-time tornado (each input at p5 and p95) of a summary field or of
+    failure, over the scenario's distribution fields."""
+    from ..scenario import ScenarioError
+    from ..uncertainty import sensitivity
+
+    _check_plot(plot)
+    unc = _load(file, catalog)
+    try:
+        result = sensitivity(
+            unc,
+            method.value,
+            quantity,
+            samples=samples,
+            seed=seed,
+            units=units.value if units else None,
+        )
+    except ScenarioError as exc:
+        raise fail_invalid("\n".join(f"{file}: {p}" for p in exc.problems)) from None
+    if plot is not None:
+        from ..plotting import plot_sensitivity
+
+        _write(lambda path: plot_sensitivity(result, path), plot)
+    if fmt is TextFormat.json:
+        emit(result.to_json() + "\n", out)
+    else:
+        from ..report import sensitivity_render
+
+        _text(sensitivity_render(result, str(file)), out)
+    raise typer.Exit(EXIT_OK)

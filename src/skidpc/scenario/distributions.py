@@ -1,0 +1,412 @@
+"""Distributions in a scenario file (planning.md §1): parsed out before validation.
+
+Any numeric field may be written as a distribution instead of a number::
+
+    cone_index = { dist = "normal", mean = 150, sd = 30 }
+    turn_weight = { dist = "triangular", low = 6000, mode = 8000, high = 11000 }
+    slash = { dist = "uniform", low = 0, high = 10 }
+    weight_per_mbf = { dist = "lognormal", mean = 12000, sd = 1500 }
+
+:func:`split_distributions` takes the raw data of a file (as parsed, presets merged in)
+and returns the *central* data — every distribution replaced by its central value (the
+mean, mode or midpoint, inside its truncation interval) — and the :class:`Distributions`
+found (field path → :class:`Distribution`, in the file's units). The deterministic
+:class:`~skidpc.scenario.Scenario` model is unchanged: the central data are validated as
+any file is. Each distribution's *truncation interval* is its own ``low``/``high``
+(optional on normal and lognormal) intersected with the field's valid range, read from
+the field's metadata (a cone index > 0, a slope within ±100 %). Bad parameters are
+refused with their path (``segment[2].cone_index.sd = -30: ...``).
+
+Only the standard library is used here (the sampling, with SciPy, is
+:mod:`skidpc.uncertainty.distributions`).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterator, Mapping
+from dataclasses import dataclass, field
+from typing import Any, Literal
+
+from pydantic import BaseModel
+
+from .errors import ScenarioError, close_match
+from .paths import field_spec, parse_path
+from .schema import SECTION_MODELS, VEHICLE_MODELS
+
+DistName = Literal["normal", "lognormal", "uniform", "triangular"]
+
+#: Each distribution's required and optional parameters.
+PARAMETERS: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {
+    "normal": (("mean", "sd"), ("low", "high")),
+    "lognormal": (("mean", "sd"), ("low", "high")),
+    "uniform": (("low", "high"), ()),
+    "triangular": (("low", "mode", "high"), ()),
+}
+DIST_NAMES: tuple[str, ...] = tuple(PARAMETERS)
+#: The one table of uncertainty settings and its fields.
+UNCERTAINTY_TABLE = "uncertainty"
+_SETTINGS = ("correlate_segments",)
+#: A truncation interval holding less probability than this is refused.
+MIN_MASS = 1e-9
+#: Vehicle tables whose fields may be distributions (``vehicle.TABLE.FIELD``).
+_VEHICLE_TABLES = ("tires", "brakes", "bogie_tracks")
+
+
+@dataclass(frozen=True)
+class Distribution:
+    """One field's distribution, in the file's units.
+
+    lower, upper : the truncation interval: ``low``/``high`` intersected with the field's
+    valid range (a strict bound such as ``> 0`` as the next float above it);
+    integer : the field takes whole numbers (draws are rounded).
+    """
+
+    dist: DistName
+    mean: float | None = None
+    sd: float | None = None
+    low: float | None = None
+    high: float | None = None
+    mode: float | None = None
+    lower: float = -math.inf
+    upper: float = math.inf
+    integer: bool = False
+
+    @property
+    def central(self) -> float:
+        """The value ``skidpc run`` uses: mean (normal, lognormal), mode (triangular) or
+        midpoint (uniform), inside the truncation interval (rounded for a whole-number
+        field)."""
+        if self.dist in ("normal", "lognormal"):
+            value = self.mean
+        elif self.dist == "triangular":
+            value = self.mode
+        else:
+            assert self.low is not None and self.high is not None
+            value = (self.low + self.high) / 2
+        assert value is not None
+        value = min(max(value, self.lower), self.upper)
+        return float(round(value)) if self.integer else value
+
+    def parameters(self) -> dict[str, Any]:
+        """The distribution as the file writes it: ``{"dist": "normal", "mean": ...}``."""
+        out: dict[str, Any] = {"dist": self.dist}
+        for name in ("low", "mode", "high", "mean", "sd"):
+            value = getattr(self, name)
+            if value is not None:
+                out[name] = value
+        return out
+
+    def describe(self) -> str:
+        """``normal(mean 150, sd 30)`` (for tables)."""
+        params = ", ".join(f"{k} {v:g}" for k, v in self.parameters().items() if k != "dist")
+        return f"{self.dist}({params})"
+
+    def interval(self) -> str:
+        """The truncation interval as text: ``(0, inf)``, ``[6000, 11000]``."""
+
+        def end(x: float, toward: float) -> tuple[str, bool]:
+            if math.isinf(x):
+                return f"{x}", True
+            near = math.nextafter(x, toward)
+            if near == 0 or (float(f"{near:.12g}") == near and float(f"{x:.12g}") != x):
+                return f"{near:.6g}", True  # a strict bound (> 0, < 100)
+            return f"{x:.6g}", False
+
+        (lo, lo_open), (hi, hi_open) = end(self.lower, -math.inf), end(self.upper, math.inf)
+        return f"{'(' if lo_open else '['}{lo}, {hi}{')' if hi_open else ']'}"
+
+    def mass(self) -> float:
+        """Probability of the untruncated distribution within the truncation interval."""
+        return _cdf(self, self.upper) - _cdf(self, self.lower)
+
+
+@dataclass(frozen=True)
+class Distributions:
+    """The distributions of a scenario: field path (``segment[2].cone_index``, segments
+    and gears from 1) → :class:`Distribution`, in file order, and the ``[uncertainty]``
+    settings. Empty for a file of plain numbers."""
+
+    fields: dict[str, Distribution] = field(default_factory=dict)
+    correlate_segments: bool = False
+
+    def __len__(self) -> int:
+        return len(self.fields)
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self.fields)
+
+    def __getitem__(self, path: str) -> Distribution:
+        return self.fields[path]
+
+    def items(self) -> Iterator[tuple[str, Distribution]]:
+        return iter(self.fields.items())
+
+    def to_dict(self) -> dict[str, Any]:
+        """``{path: {"dist": ..., params}}`` plus the settings (JSON)."""
+        return {
+            "correlate_segments": self.correlate_segments,
+            "fields": {p: d.parameters() for p, d in self.fields.items()},
+        }
+
+
+def _phi(z: float) -> float:
+    return 0.5 * math.erfc(-z / math.sqrt(2.0))
+
+
+def lognormal_parameters(mean: float, sd: float) -> tuple[float, float]:
+    """(mu, sigma) of the underlying normal of a lognormal variable of ``mean`` and ``sd``:
+    sigma² = ln(1 + sd²/mean²), mu = ln(mean) − sigma²/2."""
+    sigma2 = math.log1p((sd / mean) ** 2)
+    return math.log(mean) - sigma2 / 2, math.sqrt(sigma2)
+
+
+def _cdf(d: Distribution, x: float) -> float:
+    """The untruncated distribution function (standard library only)."""
+    if math.isinf(x):
+        return 0.0 if x < 0 else 1.0
+    if d.dist == "normal":
+        assert d.mean is not None and d.sd is not None
+        return _phi((x - d.mean) / d.sd)
+    if d.dist == "lognormal":
+        assert d.mean is not None and d.sd is not None
+        if x <= 0:
+            return 0.0
+        mu, sigma = lognormal_parameters(d.mean, d.sd)
+        return _phi((math.log(x) - mu) / sigma)
+    assert d.low is not None and d.high is not None
+    if x <= d.low:
+        return 0.0
+    if x >= d.high:
+        return 1.0
+    if d.dist == "uniform":
+        return (x - d.low) / (d.high - d.low)
+    assert d.mode is not None
+    width = d.high - d.low
+    if x <= d.mode:
+        return (x - d.low) ** 2 / (width * (d.mode - d.low))
+    return 1.0 - (d.high - x) ** 2 / (width * (d.high - d.mode))
+
+
+# --------------------------------------------------------------------------- parsing
+def _number(path: str, name: str, value: Any, problems: list[str]) -> float | None:
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        problems.append(f"{path}.{name} = {value!r}: give a number")
+        return None
+    if not math.isfinite(value):
+        problems.append(f"{path}.{name} = {value!r}: must be a finite number")
+        return None
+    return float(value)
+
+
+def _parameters(path: str, raw: Mapping[str, Any], problems: list[str]) -> dict[str, Any] | None:
+    """The distribution's name and parameters, checked one by one; None if refused."""
+    name = raw.get("dist")
+    if "dist" not in raw:
+        problems.append(
+            f'{path}: a distribution is written {{dist = "normal", mean = ..., sd = ...}}; '
+            f"give dist (allowed: {', '.join(DIST_NAMES)})"
+        )
+        return None
+    if name not in PARAMETERS:
+        hint = close_match(name, DIST_NAMES) if isinstance(name, str) else ""
+        problems.append(
+            f"{path}.dist = {name!r}: unknown distribution{hint} (allowed: {', '.join(DIST_NAMES)})"
+        )
+        return None
+    required, optional = PARAMETERS[name]
+    before = len(problems)
+    out: dict[str, Any] = {"dist": name}
+    for key, value in raw.items():
+        if key == "dist":
+            continue
+        if key not in required + optional:
+            allowed = ", ".join(required + optional)
+            problems.append(
+                f"{path}.{key}: unknown parameter of a {name} distribution{close_match(str(key), required + optional)} "
+                f"(allowed: {allowed})"
+            )
+            continue
+        out[key] = _number(path, key, value, problems)
+    for key in required:
+        if key not in raw:
+            problems.append(f"{path}.{key}: required parameter of a {name} distribution is missing")
+    return out if len(problems) == before else None
+
+
+def _relations(path: str, p: Mapping[str, Any], problems: list[str]) -> None:
+    """sd > 0, low < high, low <= mode <= high, a lognormal's mean > 0."""
+    if p.get("sd") is not None and p["sd"] <= 0:
+        problems.append(
+            f"{path}.sd = {p['sd']:g}: the standard deviation must be greater than 0 "
+            "(write the number itself for a fixed value)"
+        )
+    if p["dist"] == "lognormal" and p.get("mean") is not None and p["mean"] <= 0:
+        problems.append(f"{path}.mean = {p['mean']:g}: a lognormal's mean must be greater than 0")
+    low, high = p.get("low"), p.get("high")
+    if low is not None and high is not None and not low < high:
+        problems.append(f"{path}.low = {low:g}: must be below high ({high:g})")
+    mode = p.get("mode")
+    if mode is not None and low is not None and high is not None and not low <= mode <= high:
+        problems.append(
+            f"{path}.mode = {mode:g}: must lie within [low, high] = [{low:g}, {high:g}]"
+        )
+
+
+def _field_range(path: str, raw: Mapping[str, Any]) -> tuple[float, float, bool] | str | None:
+    """(lower, upper, integer) of the field at ``path``; a refusal for a field that takes
+    no number; None when the path names no field (the validator words that)."""
+    try:
+        fp = parse_path(path)
+    except ScenarioError:
+        return None
+    model: type[BaseModel] | None
+    if fp.section == "vehicle":
+        vehicle = raw.get("vehicle")
+        kind = vehicle.get("kind") if isinstance(vehicle, Mapping) else None
+        model = VEHICLE_MODELS.get(kind) if isinstance(kind, str) else None
+    else:
+        model = SECTION_MODELS.get(fp.section)
+    if model is None or fp.field not in model.model_fields:
+        return None
+    spec = field_spec(model, fp.field)
+    if spec.type not in ("float", "int"):
+        allowed = "true or false" if spec.type == "bool" else "a name"
+        return f"{path}: a distribution needs a numeric field; this one takes {allowed}"
+    lower, upper = -math.inf, math.inf
+    if spec.ge is not None:
+        lower = float(spec.ge)
+    if spec.gt is not None:
+        lower = math.nextafter(float(spec.gt), math.inf)
+    if spec.le is not None:
+        upper = float(spec.le)
+    if spec.lt is not None:
+        upper = math.nextafter(float(spec.lt), -math.inf)
+    if spec.type == "int":
+        lower, upper = math.ceil(lower), math.floor(upper) if math.isfinite(upper) else upper
+    return lower, upper, spec.type == "int"
+
+
+def parse_distribution(
+    path: str, raw: Mapping[str, Any], scenario_raw: Mapping[str, Any], problems: list[str]
+) -> Distribution | None:
+    """The distribution written at ``path`` (its table ``raw``); None (and a line in
+    ``problems``) when it is refused. ``scenario_raw`` gives the vehicle kind."""
+    params = _parameters(path, raw, problems)
+    if params is None:
+        return None
+    before = len(problems)
+    _relations(path, params, problems)
+    limits = _field_range(path, scenario_raw)
+    if isinstance(limits, str):
+        problems.append(limits)
+    if len(problems) > before:
+        return None
+    lower, upper, integer = limits if isinstance(limits, tuple) else (-math.inf, math.inf, False)
+    if params.get("low") is not None:
+        lower = max(lower, params["low"])
+    if params.get("high") is not None:
+        upper = min(upper, params["high"])
+    d = Distribution(**params, lower=lower, upper=upper, integer=integer)
+    if not lower <= upper or d.mass() < MIN_MASS:
+        whole = None
+        if isinstance(limits, tuple):
+            whole = Distribution(d.dist, lower=limits[0], upper=limits[1])
+        valid = "" if whole is None else whole.interval()
+        problems.append(
+            f"{path}: {d.describe()} has (almost) no probability within the field's valid "
+            f"range {valid}".rstrip()
+        )
+        return None
+    return d
+
+
+def _settings(raw: Any, problems: list[str]) -> bool:
+    if not isinstance(raw, Mapping):
+        problems.append(f"{UNCERTAINTY_TABLE}: must be a table (correlate_segments = true)")
+        return False
+    for key in raw:
+        if key not in _SETTINGS:
+            problems.append(
+                f"{UNCERTAINTY_TABLE}.{key}: unknown field{close_match(str(key), _SETTINGS)} "
+                f"(allowed: {', '.join(_SETTINGS)})"
+            )
+    value = raw.get("correlate_segments", False)
+    if not isinstance(value, bool):
+        problems.append(f"{UNCERTAINTY_TABLE}.correlate_segments = {value!r}: give true or false")
+        return False
+    return value
+
+
+def _tables(raw: Mapping[str, Any]) -> Iterator[tuple[str, Mapping[str, Any], tuple[Any, ...]]]:
+    """(path prefix, table, location in raw) of every table whose fields may be numbers."""
+    vehicle = raw.get("vehicle")
+    if isinstance(vehicle, Mapping):
+        yield "vehicle.", vehicle, ("vehicle",)
+        for name in _VEHICLE_TABLES:
+            table = vehicle.get(name)
+            if isinstance(table, Mapping) and "dist" not in table:
+                yield f"vehicle.{name}.", table, ("vehicle", name)
+        gears = vehicle.get("gears")
+        if isinstance(gears, list):
+            for i, gear in enumerate(gears):
+                if isinstance(gear, Mapping):
+                    yield f"vehicle.gears[{i + 1}].", gear, ("vehicle", "gears", i)
+    for name in ("operation", "model", "max_load"):
+        table = raw.get(name)
+        if isinstance(table, Mapping):
+            yield f"{name}.", table, (name,)
+    segments = raw.get("segment")
+    if isinstance(segments, list):
+        for i, seg in enumerate(segments):
+            if isinstance(seg, Mapping):
+                yield f"segment[{i + 1}].", seg, ("segment", i)
+
+
+def _is_table(prefix: str, key: str, value: Any) -> bool:
+    """A sub-table of ``[vehicle]`` (tires, brakes, bogie_tracks) rather than a value."""
+    return prefix == "vehicle." and key in _VEHICLE_TABLES and "dist" not in value
+
+
+def _copy_at(data: dict[str, Any], loc: tuple[Any, ...]) -> Any:
+    """The table at ``loc`` in ``data``, copied (with its parents) so it can be changed."""
+    table: Any = data
+    for part in loc:
+        child = table[part]
+        child = dict(child) if isinstance(child, Mapping) else list(child)
+        table[part] = child
+        table = child
+    return table
+
+
+def split_distributions(raw: Any, source: str = "scenario") -> tuple[Any, Distributions]:
+    """(central data, :class:`Distributions`) of parsed scenario data.
+
+    Every distribution table is replaced by its central value; the ``[uncertainty]``
+    table is taken out. Data without distributions come back unchanged (the same
+    object). Raises :class:`ScenarioError` with every refused distribution's path.
+    """
+    if not isinstance(raw, Mapping):
+        return raw, Distributions()
+    problems: list[str] = []
+    found: dict[str, Distribution] = {}
+    changes: list[tuple[tuple[Any, ...], str, Distribution]] = []
+    for prefix, table, loc in _tables(raw):
+        for key, value in table.items():
+            if not isinstance(value, Mapping) or _is_table(prefix, key, value):
+                continue
+            d = parse_distribution(f"{prefix}{key}", value, raw, problems)
+            if d is not None:
+                found[f"{prefix}{key}"] = d
+                changes.append((loc, key, d))
+    correlate = False
+    if UNCERTAINTY_TABLE in raw:
+        correlate = _settings(raw[UNCERTAINTY_TABLE], problems)
+    if problems:
+        raise ScenarioError(source, problems)
+    if not found and UNCERTAINTY_TABLE not in raw:
+        return raw, Distributions()
+    data = {k: v for k, v in raw.items() if k != UNCERTAINTY_TABLE}
+    for loc, key, d in changes:
+        _copy_at(data, loc)[key] = int(d.central) if d.integer else d.central
+    return data, Distributions(found, correlate)
