@@ -1,0 +1,276 @@
+"""``skidpc.batch.run_batch`` and ``skidpc batch``: real values, files in and out, the
+atomic write and Dask's results against in-process."""
+
+from __future__ import annotations
+
+import math
+import signal
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+import pytest
+from typer.testing import CliRunner
+
+import skidpc
+from skidpc import batch
+from skidpc.api import SUMMARY_FIELDS, max_load
+from skidpc.batch import TableError, run_batch
+from skidpc.cli import app
+from skidpc.scenario import read_raw
+
+from .conftest import EXAMPLES
+
+runner = CliRunner()
+PRESET_MACHINE = "cable-skidder-cat-518-class"
+
+
+def table() -> pd.DataFrame:
+    """Two bases, a preset change, an empty cell, a star column, a bad row, a failure."""
+    nan = math.nan
+    return pd.DataFrame(
+        {
+            "scenario": ["cable_skidder.toml"] * 5
+            + ["forwarder.toml"] * 2
+            + ["cable_skidder.toml"],
+            "vehicle.preset": [None, PRESET_MACHINE, None, None, None, None, None, None],
+            "operation.turn_weight": [6000, 7000, nan, 9000, 50000, 20000, nan, 10000],
+            "segment[2].cone_index": [120, 90, 80, -1, nan, nan, 60, nan],
+            "segment[*].slope": [nan, nan, nan, nan, nan, -5, nan, 10],
+        }
+    )
+
+
+def expected_scenario(row: pd.Series) -> skidpc.Scenario:
+    """The row as a single scenario: its file (with the preset as its machine), replaced."""
+    raw = read_raw(EXAMPLES / row["scenario"])
+    if isinstance(row["vehicle.preset"], str):
+        raw = {**raw, "vehicle": {"preset": row["vehicle.preset"]}}
+    changes = {
+        p: (int(v) if float(v).is_integer() else v)
+        for p, v in row.items()
+        if p not in ("scenario", "vehicle.preset") and not pd.isna(v)
+    }
+    return skidpc.load(raw).replace(changes)
+
+
+def text(value: Any) -> Any:
+    """A text cell, None where missing (pandas may hold it as NaN)."""
+    return None if pd.isna(value) else value
+
+
+def assert_row_is_the_run(got: pd.Series, result: skidpc.RunResult) -> None:
+    assert bool(got["ok"]) == result.ok
+    error = result.error
+    assert text(got["error_code"]) == (None if error is None else error.code)
+    assert got["error_segment"] == (-1 if error is None or error.segment is None else error.segment)
+    if error is not None:
+        assert got["error_message"] == f"row {got['row']}: {error.message}"
+    for name in SUMMARY_FIELDS:
+        want = None if result.summary is None else getattr(result.summary, name)
+        if want is None:
+            assert math.isnan(got[name]), name
+        else:
+            assert got[name] == pytest.approx(want, rel=1e-12, abs=1e-12), name
+    for rut in result.rut or []:
+        assert got[f"rut[{rut.index}].passes"] == rut.passes
+
+
+def test_each_row_equals_run_of_its_replaced_scenario() -> None:
+    t = table()
+    out = run_batch(t, root=EXAMPLES, max_load=True)
+    assert len(out) == len(t) and list(out["row"]) == list(range(1, len(t) + 1))
+    pd.testing.assert_frame_equal(out[list(t.columns)], t)  # the inputs, as given
+    for i, row in t.iterrows():
+        got = out.iloc[int(i)]  # type: ignore[call-overload]
+        if got["row"] == 4:  # the bad row: refused with its row number and path
+            assert not got["ok"] and got["error_code"] == "invalid_input"
+            assert got["error_message"] == (
+                "row 4: segment[2].cone_index = -1: Input should be greater than 0"
+            )
+            assert math.isnan(got["max_load"]) and text(got["max_load_binding"]) is None
+            continue
+        sc = expected_scenario(row)
+        assert_row_is_the_run(got, skidpc.run(sc))
+        found = max_load(sc)
+        assert got["max_load"] == found.turn_weight
+        assert text(got["max_load_binding"]) == found.binding
+        assert got["max_load_segment"] == found.segment
+    assert not out["ok"][4] and out["error_segment"][4] == 1  # 50,000 lb: a physical failure
+    assert out["production_mbf_per_hour"][1] != out["production_mbf_per_hour"][0]  # the preset
+
+
+def test_base_scenario_and_refusals_by_group() -> None:
+    t = pd.DataFrame(
+        {
+            "vehicle.preset": [None, "no-such-machine", None],
+            "vehicle.weight": [25000, 25000, 1e9],
+            "operation.suspension": [None, None, "floating"],
+        }
+    )
+    base = skidpc.load(EXAMPLES / "cable_skidder.toml")
+    out = run_batch(t, base)
+    assert_row_is_the_run(out.iloc[0], skidpc.run(base.replace({"vehicle.weight": 25000})))
+    assert (
+        out["error_message"][1].startswith("row 2: ")
+        and "vehicle.preset" in out["error_message"][1]
+    )
+    assert out["error_message"][2].startswith("row 3: operation.suspension = 'floating'")
+    assert list(out["error_code"][1:]) == ["invalid_input"] * 2
+
+
+def test_a_table_that_cannot_run_is_refused_whole() -> None:
+    with pytest.raises(TableError, match="turn_wieght"):
+        run_batch(pd.DataFrame({"operation.turn_wieght": [1]}), EXAMPLES / "cable_skidder.toml")
+    with pytest.raises(TableError, match="no scenario"):
+        run_batch(pd.DataFrame({"operation.turn_weight": [1]}))
+
+
+def write_input(tmp_path: Path, fmt: str) -> Path:
+    for name in ("cable_skidder.toml", "forwarder.toml"):
+        (tmp_path / name).write_text((EXAMPLES / name).read_text())
+    path = tmp_path / f"table.{fmt}"
+    t = table()
+    if fmt == "csv":
+        t.to_csv(path, index=False)
+    else:
+        t.to_parquet(path, index=False)
+    return path
+
+
+@pytest.mark.parametrize(("fmt_in", "fmt_out"), [("csv", "parquet"), ("parquet", "csv")])
+def test_cli_files_in_and_out(tmp_path: Path, fmt_in: str, fmt_out: str) -> None:
+    path = write_input(tmp_path, fmt_in)
+    output = tmp_path / f"results.{fmt_out}"
+    done = runner.invoke(app, ["batch", str(path), "-o", str(output)])
+    assert done.exit_code == 1, done.output  # a refused row and a failed one
+    assert "8 rows: 6 ok, 1 failed physically (rows 5), 1 refused as invalid input (rows 4)" in (
+        done.output
+    )
+    assert "row 4: segment[2].cone_index = -1" in done.output
+    got = pd.read_csv(output) if fmt_out == "csv" else pd.read_parquet(output)
+    want = run_batch(batch.read_table(path), root=tmp_path)
+    assert list(got.columns) == list(want.columns)
+    for name in ["ok", "error_segment", *SUMMARY_FIELDS]:
+        np.testing.assert_allclose(got[name].astype(float), want[name].astype(float), rtol=1e-12)
+    assert sorted(p.name for p in tmp_path.iterdir() if p.name.startswith(".")) == []
+
+
+def test_cli_xlsx_and_exit_0(tmp_path: Path) -> None:
+    path = tmp_path / "t.csv"
+    pd.DataFrame({"operation.turn_weight": [6000, 8000]}).to_csv(path, index=False)
+    output = tmp_path / "r.xlsx"
+    base = str(EXAMPLES / "cable_skidder.toml")
+    done = runner.invoke(app, ["batch", str(path), "--scenario", base, "-o", str(output)])
+    assert done.exit_code == 0, done.output
+    got = pd.read_excel(output, sheet_name="batch")
+    assert list(got["turn_weight"]) == [6000, 8000]
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["--workers", "0"], "--workers 0"),
+        (["--workers", "2", "--dask", "tcp://127.0.0.1:1"], "give one of them"),
+        (["-o", "out.txt"], ".csv, .parquet or .xlsx"),
+        (["--scenario", "missing.toml"], "file not found"),
+    ],
+)
+def test_cli_bad_option_exits_2(tmp_path: Path, args: list[str], message: str) -> None:
+    path = write_input(tmp_path, "csv")
+    done = runner.invoke(app, ["batch", str(path), *args])
+    assert done.exit_code == 2 and message in done.output
+
+
+def test_cli_bad_table_exits_2(tmp_path: Path) -> None:
+    path = tmp_path / "t.csv"
+    path.write_text("operation.turn_wieght\n5\n")
+    done = runner.invoke(app, ["batch", str(path), "--scenario", str(EXAMPLES / "forwarder.toml")])
+    assert done.exit_code == 2 and "did you mean 'turn_weight'" in done.output
+    done = runner.invoke(app, ["batch", str(tmp_path / "none.parquet")])
+    assert done.exit_code == 2 and "file not found" in done.output
+
+
+def test_interrupted_run_leaves_no_output(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    path = write_input(tmp_path, "csv")
+    output = tmp_path / "results.parquet"
+    calls = []
+
+    def interrupted(*args: Any, **kwargs: Any) -> Any:
+        if calls:
+            raise KeyboardInterrupt  # the second part: the user presses Ctrl-C
+        calls.append(1)
+        return evaluate(*args, **kwargs)
+
+    evaluate = batch.evaluate_part
+    monkeypatch.setattr(batch, "evaluate_part", interrupted)
+    done = runner.invoke(app, ["batch", str(path), "-o", str(output)])
+    assert done.exit_code != 0 and calls
+    assert not output.exists()
+
+    def half_written(frame: pd.DataFrame, target: Path) -> None:
+        target.write_bytes(b"PAR1 half a file")
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(batch, "evaluate_part", evaluate)
+    monkeypatch.setattr(batch, "write_table", half_written)
+    done = runner.invoke(app, ["batch", str(path), "-o", str(output)])
+    assert done.exit_code != 0
+    assert sorted(p.name for p in tmp_path.iterdir()) == sorted(
+        ["cable_skidder.toml", "forwarder.toml", "table.csv"]
+    )
+
+
+@pytest.fixture
+def deadline() -> Iterator[None]:
+    """Fail instead of hanging if the local cluster does not answer in time."""
+
+    def expired(*_: Any) -> None:
+        raise TimeoutError("the local Dask cluster did not finish in 180 s")
+
+    previous = signal.signal(signal.SIGALRM, expired)
+    signal.alarm(180)
+    try:
+        yield
+    finally:
+        signal.alarm(0)
+        signal.signal(signal.SIGALRM, previous)
+
+
+def test_dask_local_cluster_equals_in_process(deadline: None) -> None:
+    import dask
+    from distributed import Client, LocalCluster
+
+    rng = np.random.default_rng(14)
+    n = 80
+    t = pd.DataFrame(
+        {
+            "scenario": rng.choice(["cable_skidder.toml", "forwarder.toml"], n),
+            "operation.turn_weight": rng.uniform(2000, 30000, n).round(1),
+            "segment[*].cone_index": np.where(
+                rng.random(n) < 0.2, np.nan, rng.uniform(-20, 250, n)
+            ),
+        }
+    )
+    here = run_batch(t, root=EXAMPLES, max_load=True)
+    timeouts = {"distributed.comm.timeouts.connect": "20s", "distributed.comm.timeouts.tcp": "30s"}
+    with (
+        dask.config.set(timeouts),
+        LocalCluster(
+            n_workers=2,
+            threads_per_worker=1,
+            processes=True,
+            host="127.0.0.1",
+            dashboard_address=None,
+        ) as cluster,
+        Client(cluster, timeout="30s") as client,
+    ):
+        done: list[int] = []
+        there = run_batch(
+            t, root=EXAMPLES, max_load=True, client=client, progress=done.append, partition_rows=17
+        )
+    pd.testing.assert_frame_equal(there, here)
+    assert sum(done) == n and len(done) > 2
+    assert (~here["ok"]).any() and here["ok"].any()
