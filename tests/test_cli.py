@@ -48,7 +48,7 @@ def test_run_table_ok() -> None:
     assert r.exit_code == 0, r.output
     # the grid mirrors SkidPC: one row per quantity, one column per segment
     assert "Seg 3" in r.output and "Winch tension" in r.output
-    assert "16.1352" in r.output  # turn time of the worked case, 16.1351535 min
+    assert "│  16.1 │" in r.output  # turn time of the worked case, 16.1351535 min, to 0.1
 
 
 def test_run_json_matches_case() -> None:

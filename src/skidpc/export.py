@@ -161,7 +161,7 @@ def _header(ws: Worksheet, values: Sequence[Any]) -> None:
 
 
 def _number_format(decimals: int) -> str:
-    return "#,##0" if decimals == 0 else "#,##0." + "0" * decimals
+    return "#,##0" if decimals <= 0 else "#,##0." + "0" * decimals
 
 
 def _inputs_sheet(ws: Worksheet, trail: Trail) -> None:

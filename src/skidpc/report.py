@@ -19,27 +19,72 @@ if TYPE_CHECKING:  # pragma: no cover
     from .compare import Comparison
     from .sale_unit import SaleUnitResult
 
+#: The grid's rows per direction: (field, quantity, unit kind, decimals shown). Decimals
+#: are what a planner reads (speeds, stresses and lengths to 0.1, slip in % to 0.1);
+#: forces are :data:`FORCE_DECIMALS`. Values keep full precision (JSON, CSV, workbook
+#: cells, the page's hover); slip is given in percent.
 WHEELED_DIRECTION_ROWS: list[tuple[str, str, str, int]] = [
-    ("speed", "Speed", "speed", 4),
-    ("slip", "Slip", "fraction", 6),
-    ("front_load", "Front axle load", "force", 4),
-    ("rear_load", "Rear axle load", "force", 4),
-    ("contact_stress_front", "Mean contact stress, front", "pressure", 4),
-    ("contact_stress_rear", "Mean contact stress, rear", "pressure", 4),
+    ("speed", "Speed", "speed", 1),
+    ("slip", "Slip", "percent", 1),
+    ("front_load", "Front axle load", "force", 0),
+    ("rear_load", "Rear axle load", "force", 0),
+    ("contact_stress_front", "Mean contact stress, front", "pressure", 1),
+    ("contact_stress_rear", "Mean contact stress, rear", "pressure", 1),
 ]
 TRACKED_DIRECTION_ROWS: list[tuple[str, str, str, int]] = [
-    ("speed", "Speed", "speed", 4),
-    ("slip", "Slip", "fraction", 6),
-    ("resultant_location", "Resultant location", "machine_length", 4),
-    ("contact_length", "Track contact length", "machine_length", 4),
-    ("max_pressure", "Maximum track pressure", "pressure", 4),
+    ("speed", "Speed", "speed", 1),
+    ("slip", "Slip", "percent", 1),
+    ("resultant_location", "Resultant location", "machine_length", 1),
+    ("contact_length", "Track contact length", "machine_length", 1),
+    ("max_pressure", "Maximum track pressure", "pressure", 1),
 ]
+#: Forces to the nearest 10 lb (``-1``: tens) or 0.1 kN.
+FORCE_DECIMALS: dict[UnitSystem, int] = {"us": -1, "si": 1}
+#: SkidPC 2000's lowest slip (its search starts at 0.09000001 and first tries
+#: 0.09100001): a slip at this floor says "below 9.1 %", not "9.1 %".
+SLIP_FLOOR = 0.09100001
 
 
 def fmt(value: float | None, decimals: int) -> str:
+    """``value`` with ``decimals`` decimals; negative decimals round to tens (``-1``)."""
     if value is None:
         return "—"
+    if decimals < 0:
+        return f"{round(value, decimals):,.0f}"
     return f"{value:,.{decimals}f}"
+
+
+def at_slip_floor(slip: float | None) -> bool:
+    """True when a slip (a fraction) is the model's floor, SkidPC 2000's 9.1 %."""
+    return slip is not None and abs(slip - SLIP_FLOOR) < 1e-7
+
+
+def slip_floor_note(result: RunResult) -> str | None:
+    """The note shown under a grid whose slip is at the model's floor on some segment."""
+    where = []
+    for direction in ("loaded", "unloaded"):
+        segs = [s.index for s in result.segments if at_slip_floor(getattr(s, direction).slip)]
+        if segs:
+            where.append(f"{direction} on segment{'s' if len(segs) > 1 else ''} {_list(segs)}")
+    if not where:
+        return None
+    return (
+        f"Slip 9.1 % ({'; '.join(where)}) is the model's floor (SkidPC 2000's slip search "
+        "starts there): read it as 9.1 % or less."
+    )
+
+
+#: The warning of a segment whose rut limit comes before the required round trips.
+RUT_SHORT = "rut_limit_before_required_trips"
+
+
+def rut_short_segments(result: RunResult) -> set[int]:
+    """Segments whose rut limit is reached before the trail's required round trips."""
+    return {d.segment for d in result.diagnostics if d.code == RUT_SHORT and d.segment}
+
+
+def _list(items: list[int]) -> str:
+    return ", ".join(str(i) for i in items)
 
 
 def grid_rows(result: RunResult) -> list[tuple[str, str, list[float | None], int]]:
@@ -53,35 +98,50 @@ def grid_rows(result: RunResult) -> list[tuple[str, str, list[float | None], int
     ]
     tracked = bool(segs) and isinstance(segs[0].loaded, TrackedDirection)
     table = TRACKED_DIRECTION_ROWS if tracked else WHEELED_DIRECTION_ROWS
+    force = FORCE_DECIMALS[u]
     for direction in ("loaded", "unloaded"):
         for attr, name, kind, dec in table:
+            values = [getattr(getattr(s, direction), attr) for s in segs]
+            if attr == "slip":
+                values = [None if v is None else 100 * v for v in values]
             rows.append(
                 (
                     f"{name} ({direction})",
                     label(kind, u),
-                    [getattr(getattr(s, direction), attr) for s in segs],
-                    dec,
+                    values,
+                    force if kind == "force" else dec,
                 )
             )
     rows += [
-        ("Log normal force", label("force", u), [s.log_normal_force for s in segs], 4),
-        ("Log tangential force", label("force", u), [s.log_tangential_force for s in segs], 4),
-        ("Winch tension", label("force", u), [s.winch_tension for s in segs], 4),
+        ("Log normal force", label("force", u), [s.log_normal_force for s in segs], force),
+        ("Log tangential force", label("force", u), [s.log_tangential_force for s in segs], force),
+        ("Winch tension", label("force", u), [s.winch_tension for s in segs], force),
     ]
     return rows
 
 
 def summary_rows(result: RunResult) -> list[tuple[str, str, float | None, int]]:
+    """The production summary: turn weight and time, then production and cost per unit
+    of volume; m³ first in SI, last in US; a volume unit without its log weight in the
+    scenario (a null production) is left out."""
     s = result.summary
     if s is None:
         return []
-    return [
-        ("Turn weight", label("mass", result.units), s.turn_weight, 1),
-        ("Turn time", "min", s.turn_time, 4),
-        ("Production", "MBF/hr", s.production_mbf_per_hour, 4),
-        ("Production", "CCF/hr", s.production_ccf_per_hour, 4),
+    m3 = [
+        ("Production", "m³/hr", s.production_m3_per_hour, 2),
+        ("Cost", "$/m³", s.cost_per_m3, 2),
+    ]
+    us = [
+        ("Production", "MBF/hr", s.production_mbf_per_hour, 2),
+        ("Production", "CCF/hr", s.production_ccf_per_hour, 2),
         ("Cost", "$/MBF", s.cost_per_mbf, 2),
         ("Cost", "$/CCF", s.cost_per_ccf, 2),
+    ]
+    volume = m3 + us if result.units == "si" else us + m3
+    return [
+        ("Turn weight", label("mass", result.units), s.turn_weight, 0),
+        ("Turn time", "min", s.turn_time, 1),
+        *(row for row in volume if row[2] is not None),
     ]
 
 
@@ -101,6 +161,9 @@ def render(result: RunResult, source: str = "") -> Group:
         grid.add_row(name, unit, *(fmt(v, dec) for v in values))
     if result.segments:
         parts.append(grid)
+        note = slip_floor_note(result)
+        if note:
+            parts.append(Text(note, style="dim"))
     if result.summary is not None:
         summary = Table(title="Production summary", title_justify="left")
         summary.add_column("Quantity")
@@ -114,9 +177,11 @@ def render(result: RunResult, source: str = "") -> Group:
         rut.add_column("Segment", justify="right")
         rut.add_column("Round trips to limit", justify="right")
         rut.add_column(f"End rut depth ({label('machine_length', result.units)})", justify="right")
+        short = rut_short_segments(result)
         for r in result.rut:
             trips = f"> {r.passes}" if r.passes_exceed_limit else str(r.passes)
-            rut.add_row(str(r.index), trips, fmt(r.end_rut_depth, 4))
+            style = "bold red" if r.index in short else ""
+            rut.add_row(str(r.index), trips, fmt(r.end_rut_depth, 2), style=style)
         parts.append(rut)
     for d in result.diagnostics:
         style = {"error": "bold red", "warning": "yellow"}.get(d.severity, "")
