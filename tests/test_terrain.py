@@ -12,6 +12,7 @@ from __future__ import annotations
 import json
 import math
 import tomllib
+from functools import cache
 from pathlib import Path
 from typing import Any
 
@@ -20,7 +21,7 @@ import pytest
 from typer.testing import CliRunner
 
 from skidpc.cli import app
-from skidpc.terrain import TerrainError, build_profile, profile_segments
+from skidpc.terrain import TerrainError, build_profile, profile_from_upload, profile_segments
 from skidpc.terrain.geometry import densify, geodesic_distances, slope_distances, slopes_percent
 from skidpc.terrain.raster import bilinear
 from skidpc.terrain.segments import breaks_by_length, breaks_by_slope, segment_values
@@ -37,20 +38,19 @@ A, B = 0.08, 0.06  # the plane z = 100 + A·(x − X0) + B·(y − (Y_TOP − 10
 # --- making the inputs ------------------------------------------------------------------
 
 
-def write_raster(path: Path, z_of: Any, nodata: float | None = None, crs: str | None = UTM) -> Path:
-    """A GeoTIFF of N × N cells whose values are z_of(x, y) at the cell centres."""
+def write_raster(
+    path: Path, z_of: Any, nodata: float | None = None, crs: str | None = UTM, grid: Any = None
+) -> Path:
+    """A GeoTIFF of N × N cells (5 m in UTM unless ``grid``, an affine transform, says
+    otherwise) whose values are z_of(x, y) at the cell centres."""
     import rasterio
     from affine import Affine
 
-    cols, rows = np.meshgrid(np.arange(N), np.arange(N))
-    x, y = X0 + (cols + 0.5) * CELL, Y_TOP - (rows + 0.5) * CELL
-    values = np.asarray(z_of(x, y), dtype="float64")
+    grid = grid or Affine(CELL, 0.0, X0, 0.0, -CELL, Y_TOP)
+    cols, rows = np.meshgrid(np.arange(N) + 0.5, np.arange(N) + 0.5)
+    values = np.asarray(z_of(grid.c + cols * grid.a, grid.f + rows * grid.e), dtype="float64")
     profile: dict[str, Any] = {"driver": "GTiff", "height": N, "width": N, "count": 1}
-    profile.update(dtype="float64", transform=Affine(CELL, 0.0, X0, 0.0, -CELL, Y_TOP))
-    if crs is not None:
-        profile["crs"] = crs
-    if nodata is not None:
-        profile["nodata"] = nodata
+    profile.update(dtype="float64", transform=grid, crs=crs, nodata=nodata)
     with rasterio.open(path, "w", **profile) as ds:
         ds.write(values, 1)
     return path
@@ -84,12 +84,8 @@ def write_line(path: Path, points_utm: list[tuple[float, float]], crs: str | Non
 
 def write_gpx(path: Path, points: list[tuple[float, float, float | None]]) -> Path:
     """A GPX 1.1 track of (lon, lat, elevation or None) points."""
-    pts = "".join(
-        f'<trkpt lat="{lat}" lon="{lon}">'
-        + ("" if ele is None else f"<ele>{ele}</ele>")
-        + "</trkpt>"
-        for lon, lat, ele in points
-    )
+    tag = '<trkpt lat="{1}" lon="{0}">{2}</trkpt>'
+    pts = "".join(tag.format(x, y, "" if e is None else f"<ele>{e}</ele>") for x, y, e in points)
     path.write_text(
         '<?xml version="1.0"?><gpx version="1.1" creator="test" '
         'xmlns="http://www.topografix.com/GPX/1/1">'
@@ -108,6 +104,20 @@ def scale_factor(x: float, y: float) -> float:
 
 def invoke(*args: str | Path) -> Any:
     return runner.invoke(app, [str(a) for a in args])
+
+
+def profile(words: str, **files: Path) -> Any:
+    """``skidpc profile WORDS --NAME FILE ...``: keyword ``o`` is ``-o``, and the others
+    are options with dashes (``cone_index_raster=`` → ``--cone-index-raster``)."""
+    named = [
+        [f"-{k}" if len(k) == 1 else f"--{k.replace('_', '-')}", str(v)] for k, v in files.items()
+    ]
+    return invoke("profile", *words.split(), *[a for pair in named for a in pair])
+
+
+def si(**kw: Any) -> list[dict[str, Any]]:
+    """``profile_segments`` in SI, unrounded, cone index 700 kPa unless told."""
+    return profile_segments(**{"units": "si", "cone_index": 700.0, "digits": None, **kw})
 
 
 def toml_segments(text: str) -> list[dict[str, Any]]:
@@ -181,7 +191,15 @@ def test_segment_means_are_length_weighted() -> None:
 
 # --- a plane DEM and a GeoJSON line in WGS 84 -------------------------------------------
 
-P1, P2 = (500_100.0, 4_999_100.0 - 500_000.0), (500_900.0, 4_999_900.0 - 500_000.0)
+P1, P2 = (500_100.0, 4_499_100.0), (500_900.0, 4_499_900.0)
+#: the grid gradient of the plane along P1 → P2, direction (1, 1)/√2: (A + B)/√2 = 9.89949 %
+GRID_SLOPE = 100 * (A + B) / math.sqrt(2)
+
+
+@cache
+def k_mid() -> float:
+    """The scale factor at the middle of P1 → P2 (≈ 0.99960)."""
+    return scale_factor(500_500.0, 4_499_500.0)
 
 
 @pytest.fixture
@@ -196,14 +214,11 @@ def diagonal(tmp_path: Path) -> Path:
 
 
 def test_plane_slopes_are_the_gradient_along_the_line(dem: Path, diagonal: Path) -> None:
-    segments = profile_segments(
-        line=diagonal, dem=dem, units="si", segment_length=100.0, cone_index=800.0, digits=None
-    )
+    segments = si(line=diagonal, dem=dem, segment_length=100.0, cone_index=800.0)
     # grid gradient along (1, 1)/√2: (A + B)/√2 = 0.14/√2 = 0.0989949 → 9.89949 %; on the
     # ground the horizontal is the grid's divided by k, so the slope is 9.89949·k % (k ≈
     # 0.99960 here: 9.8955 %), within 0.1 point of the grid gradient as the issue asks
-    k = scale_factor(500_500.0, 4_499_500.0)
-    grid = 100 * (A + B) / math.sqrt(2)
+    k, grid = k_mid(), GRID_SLOPE
     for seg in segments:
         assert seg["slope"] == pytest.approx(grid * k, abs=1e-4)
         assert abs(seg["slope"] - grid) < 0.1
@@ -221,18 +236,18 @@ def test_plane_slopes_are_the_gradient_along_the_line(dem: Path, diagonal: Path)
 
 def test_cli_profile_in_us_units(dem: Path, diagonal: Path, tmp_path: Path) -> None:
     out = tmp_path / "profile.toml"
-    r = invoke("--dem", dem, "--line", diagonal, "--segment-length", 500, "--cone-index", 120)
-    assert r.exit_code == 2  # the subcommand is missing: typer's usage error
-    r = invoke(
-        "profile", "--dem", dem, "--line", diagonal, "--segment-length", 500,
-        "--cone-index", 120, "--soil", "coarse", "--max-rut-depth", 6, "-o", out,
-    )  # fmt: skip
+    r = profile(
+        "--segment-length 500 --cone-index 120 --soil coarse --max-rut-depth 6",
+        dem=dem,
+        line=diagonal,
+        o=out,
+    )
     assert r.exit_code == 0, r.output
     text = out.read_text()
     assert text.startswith("# skidpc profile: ")
     segments = toml_segments(text)
-    # 1137.4 m = 3731.6 ft: 500, 500, ..., 231.6 ft (7 × 500 + 231.6; 231.6 > 50, kept)
-    total_ft = math.hypot(800 * math.sqrt(2) / scale_factor(500_500.0, 4_499_500.0), 112) / 0.3048
+    # 1137.4 m = 3731.5 ft: 500, 500, ..., 231.5 ft (7 × 500 + 231.5; 231.5 > 50, kept)
+    total_ft = math.hypot(800 * math.sqrt(2) / k_mid(), 112) / 0.3048
     assert [s["distance"] for s in segments[:-1]] == [500.0] * 7
     assert segments[-1]["distance"] == pytest.approx(total_ft - 3500, abs=0.01)
     assert {s["slope"] for s in segments} == {9.9}  # 9.8955 rounded to 2 digits
@@ -247,10 +262,9 @@ def test_cli_profile_in_us_units(dem: Path, diagonal: Path, tmp_path: Path) -> N
 
 def test_cone_index_raster_gives_segment_means(dem: Path, diagonal: Path, tmp_path: Path) -> None:
     ci = write_raster(tmp_path / "ci.tif", lambda x, y: 80.0 + 0.05 * (x - X0))
-    segments = profile_segments(
-        line=diagonal, dem=dem, units="si", segment_length=5000.0, cone_index_raster=ci,
-        digits=None,
-    )  # fmt: skip
+    segments = si(
+        line=diagonal, dem=dem, segment_length=5000.0, cone_index=None, cone_index_raster=ci
+    )
     # one segment; CI runs linearly from 80 + 0.05·100 = 85 to 80 + 0.05·900 = 125 along
     # the straight line, so its mean is the midpoint's, 105
     assert len(segments) == 1
@@ -265,9 +279,8 @@ def test_ridge_gives_adverse_then_favourable_and_reverse_mirrors(tmp_path: Path)
     dem = write_raster(tmp_path / "ridge.tif", lambda x, y: 200.0 - 0.12 * np.abs(x - crest))
     y = Y_TOP - 502.5
     line = write_line(tmp_path / "across.geojson", [(X0 + 102.5, y), (crest, y), (X0 + 902.5, y)])
-    args = dict(units="si", slope_break=5.0, min_length=30.0, cone_index=700.0, digits=None)
-    forward = profile_segments(line=line, dem=dem, **args)
-    backward = profile_segments(line=line, dem=dem, reverse=True, **args)
+    forward = si(line=line, dem=dem, slope_break=5.0, min_length=30.0)
+    backward = si(line=line, dem=dem, slope_break=5.0, min_length=30.0, reverse=True)
     # 400 m up at 12 % (grid), then 400 m down: on the ground ±12·k %, each leg
     # √((400/k)² + 48²) m long, the break at the crest
     k = scale_factor(crest, y)
@@ -309,17 +322,15 @@ def test_gpx_distances_are_the_geodesic_ones(tmp_path: Path) -> None:
 def test_gpx_slope_breaks_at_the_vertex_and_reverse(tmp_path: Path) -> None:
     gpx = v_track(tmp_path)
     arc = meridian_arc(45.0, 45.005)  # 5 steps ≈ 555.67 m
-    args = dict(units="si", slope_break=2.0, min_length=50.0, cone_index=700.0, digits=None)
-    forward = profile_segments(gpx=gpx, **args)
+    forward = si(gpx=gpx, slope_break=2.0, min_length=50.0)
     # up 25 m over 555.67 m: 4.499 %; down 15 m: −2.699 %
     assert [s["slope"] for s in forward] == pytest.approx([2500 / arc, -1500 / arc], rel=1e-6)
     assert [s["distance"] for s in forward] == pytest.approx(
         [math.hypot(arc, 25.0), math.hypot(arc, 15.0)], abs=1e-3
     )
-    backward = profile_segments(gpx=gpx, reverse=True, **args)
+    backward = si(gpx=gpx, slope_break=2.0, min_length=50.0, reverse=True)
     assert [s["slope"] for s in backward] == pytest.approx([1500 / arc, -2500 / arc], rel=1e-6)
-    r = invoke("profile", "--gpx", gpx, "--reverse", "--slope-break", 2, "--min-length", 164,
-               "--cone-index", 100, "--units", "us")  # fmt: skip
+    r = profile("--reverse --slope-break 2 --min-length 164 --cone-index 100 --units us", gpx=gpx)
     assert r.exit_code == 0, r.output
     # in feet: √(555.67² + 15²)/0.3048 = 1823.6 ft at +2.7 %, then √(555.67² + 25²)/0.3048
     us = toml_segments(r.output)
@@ -332,15 +343,19 @@ def test_gpx_slope_breaks_at_the_vertex_and_reverse(tmp_path: Path) -> None:
 
 def test_into_a_scenario_validates_and_runs(dem: Path, diagonal: Path, tmp_path: Path) -> None:
     out = tmp_path / "new.toml"
-    r = invoke("profile", "--dem", dem, "--line", diagonal, "--reverse", "--segment-length",
-               1000, "--cone-index", 150, "--max-rut-depth", 6, "--into",
-               EXAMPLES / "cable_skidder.toml", "-o", out)  # fmt: skip
+    r = profile(
+        "--reverse --segment-length 1000 --cone-index 150 --max-rut-depth 6",
+        dem=dem,
+        line=diagonal,
+        into=EXAMPLES / "cable_skidder.toml",
+        o=out,
+    )
     assert r.exit_code == 0, r.output
     data = tomllib.loads(out.read_text())
     assert (
         data["vehicle"] == tomllib.loads((EXAMPLES / "cable_skidder.toml").read_text())["vehicle"]
     )
-    # reversed: downhill loaded, −9.9 %, 1000 ft and the rest (3731.6 − 3000 = 731.6 ft)
+    # reversed: downhill loaded, −9.9 %, 1000 ft and the rest (3731.5 − 3000 = 731.5 ft)
     assert [s["slope"] for s in data["segment"]] == [-9.9] * 4
     assert invoke("validate", out).exit_code == 0
     run = invoke("run", out)
@@ -348,8 +363,12 @@ def test_into_a_scenario_validates_and_runs(dem: Path, diagonal: Path, tmp_path:
 
 
 def test_into_refuses_other_units(dem: Path, diagonal: Path) -> None:
-    r = invoke("profile", "--dem", dem, "--line", diagonal, "--segment-length", 100,
-               "--cone-index", 150, "--units", "si", "--into", EXAMPLES / "cable_skidder.toml")  # fmt: skip
+    r = profile(
+        "--segment-length 100 --cone-index 150 --units si",
+        dem=dem,
+        line=diagonal,
+        into=EXAMPLES / "cable_skidder.toml",
+    )
     assert_refused(r, "--units si", "cable_skidder.toml is in us units")
 
 
@@ -358,41 +377,36 @@ def test_into_refuses_other_units(dem: Path, diagonal: Path) -> None:
 
 def assert_refused(result: Any, *fragments: str) -> None:
     assert result.exit_code == 2, result.output
-    assert (
-        "Traceback" not in result.output
-        and result.exception is None
-        or isinstance(result.exception, SystemExit)
-    )
+    assert "Traceback" not in result.output
+    assert result.exception is None or isinstance(result.exception, SystemExit)
     text = result.output.strip()
     assert len(text.splitlines()) == 1, text
     for fragment in fragments:
         assert fragment in text, text
 
 
-CUT = ("--segment-length", "50", "--cone-index", "100")
+CUT = "--segment-length 50 --cone-index 100"
 
 
 def test_gpx_without_elevations_and_no_dem(tmp_path: Path) -> None:
     gpx = write_gpx(tmp_path / "flat.gpx", [(-123.0, 45.0, None), (-123.0, 45.001, None)])
-    assert_refused(invoke("profile", "--gpx", gpx, *CUT), "flat.gpx: 2 of 2 points have no "
-                   "elevation; give a DEM with --dem")  # fmt: skip
+    r = profile(CUT, gpx=gpx)
+    assert_refused(r, "flat.gpx: 2 of 2 points have no elevation; give a DEM with --dem")
 
 
 def test_gpx_line_without_elevations_on_a_dem(dem: Path, tmp_path: Path) -> None:
     # the same GPX, without elevations, as the line on the DEM: fine
     pts = [(*lonlat(*P1), None), (*lonlat(*P2), None)]
     gpx = write_gpx(tmp_path / "line.gpx", pts)
-    r = invoke("profile", "--dem", dem, "--line", gpx, *CUT)
+    r = profile(CUT, dem=dem, line=gpx)
     assert r.exit_code == 0, r.output
 
 
 def test_line_outside_the_raster(dem: Path, tmp_path: Path) -> None:
     far = write_line(tmp_path / "far.geojson", [(600_000.0, 4_400_000.0), (600_500, 4_400_000)])
-    assert_refused(invoke("profile", "--dem", dem, "--line", far, *CUT),
-                   "dem.tif: the line lies outside the raster")  # fmt: skip
+    assert_refused(profile(CUT, dem=dem, line=far), "dem.tif: the line lies outside the raster")
     out = write_line(tmp_path / "out.geojson", [P1, (501_500.0, 4_499_500.0)])
-    assert_refused(invoke("profile", "--dem", dem, "--line", out, *CUT),
-                   "dem.tif: the line leaves the raster at")  # fmt: skip
+    assert_refused(profile(CUT, dem=dem, line=out), "dem.tif: the line leaves the raster at")
 
 
 def test_nodata_under_the_line(tmp_path: Path, diagonal: Path) -> None:
@@ -403,17 +417,16 @@ def test_nodata_under_the_line(tmp_path: Path, diagonal: Path) -> None:
         ),
         nodata=-9999.0,
     )
-    assert_refused(invoke("profile", "--dem", holes, "--line", diagonal, *CUT),
-                   "holes.tif: nodata under the line at")  # fmt: skip
+    assert_refused(profile(CUT, dem=holes, line=diagonal), "holes.tif: nodata under the line at")
 
 
 def test_one_point_only(dem: Path, tmp_path: Path) -> None:
     one = tmp_path / "one.geojson"
     one.write_text(json.dumps({"type": "LineString", "coordinates": [list(lonlat(*P1))]}))
-    assert_refused(invoke("profile", "--dem", dem, "--line", one, *CUT),
-                   "one.geojson: has 1 point; a trail needs at least two")  # fmt: skip
+    r = profile(CUT, dem=dem, line=one)
+    assert_refused(r, "one.geojson: has 1 point; a trail needs at least two")
     same = write_gpx(tmp_path / "same.gpx", [(-123.0, 45.0, 10.0), (-123.0, 45.0, 10.0)])
-    assert_refused(invoke("profile", "--gpx", same, *CUT), "same.gpx: all points are at one place")
+    assert_refused(profile(CUT, gpx=same), "same.gpx: all points are at one place")
 
 
 @pytest.mark.parametrize(
@@ -427,62 +440,158 @@ def test_one_point_only(dem: Path, tmp_path: Path) -> None:
     ],
 )
 def test_unreadable_files(
-    dem: Path, diagonal: Path, tmp_path: Path, option: str, name: str, content: str | None,
+    dem: Path,
+    diagonal: Path,
+    tmp_path: Path,
+    option: str,
+    name: str,
+    content: str | None,
     message: str,
-) -> None:  # fmt: skip
+) -> None:
     path = tmp_path / name
     if content is not None:
         path.write_text(content)
-    args = {"--dem": ["--dem", path, "--line", diagonal], "--gpx": ["--gpx", path],
-            "--line": ["--dem", dem, "--line", path]}[option]  # fmt: skip
-    assert_refused(invoke("profile", *args, *CUT), message)
+    files = {"--dem": {"dem": path, "line": diagonal}, "--gpx": {"gpx": path}}
+    assert_refused(profile(CUT, **files.get(option, {"dem": dem, "line": path})), message)
 
 
 def test_crs_that_cannot_be_transformed(dem: Path, tmp_path: Path) -> None:
     bad = write_line(tmp_path / "crs.geojson", [P1, P2], crs="EPSG:999999")
-    assert_refused(invoke("profile", "--dem", dem, "--line", bad, *CUT),
-                   "crs.geojson: cannot transform from EPSG:999999")  # fmt: skip
+    r = profile(CUT, dem=dem, line=bad)
+    assert_refused(r, "crs.geojson: cannot transform from EPSG:999999")
     bare = write_raster(tmp_path / "nocrs.tif", plane, crs=None)
     line = write_line(tmp_path / "ok.geojson", [P1, P2])
-    assert_refused(invoke("profile", "--dem", bare, "--line", line, *CUT),
-                   "nocrs.tif: the raster has no coordinate reference system")  # fmt: skip
+    r = profile(CUT, dem=bare, line=line)
+    assert_refused(r, "nocrs.tif: the raster has no coordinate reference system")
 
 
 def test_line_given_in_the_raster_crs(dem: Path, tmp_path: Path) -> None:
     # a legacy crs member naming UTM: no reprojection needed, same answer
     utm = write_line(tmp_path / "utm.geojson", [P1, P2], crs=UTM)
-    segments = profile_segments(line=utm, dem=dem, units="si", segment_length=2000.0,
-                                cone_index=700.0, digits=None)  # fmt: skip
-    assert segments[0]["slope"] == pytest.approx(
-        100 * (A + B) / math.sqrt(2) * scale_factor(500_500.0, 4_499_500.0), abs=1e-4
-    )
+    segments = si(line=utm, dem=dem, segment_length=2000.0)
+    assert segments[0]["slope"] == pytest.approx(GRID_SLOPE * k_mid(), abs=1e-4)
 
 
 @pytest.mark.parametrize(
     ("args", "message"),
     [
-        (["--cone-index", "100"], "choose how to cut the trail"),
-        (["--slope-break", "5", "--cone-index", "100"], "--slope-break needs --min-length"),
-        (["--segment-length", "50"], "give the soil strength"),
-        (["--segment-length", "0", "--cone-index", "100"], "--segment-length 0.0: must be > 0"),
-        (["--segment-length", "50", "--cone-index", "-1"], "--cone-index -1.0: must be > 0"),
+        ("--cone-index 100", "choose how to cut the trail"),
+        ("--slope-break 5 --cone-index 100", "--slope-break needs --min-length"),
+        ("--segment-length 50", "give the soil strength"),
+        ("--segment-length 0 --cone-index 100", "--segment-length 0.0: must be > 0"),
+        ("--segment-length 50 --cone-index -1", "--cone-index -1.0: must be > 0"),
     ],
 )
-def test_option_errors(tmp_path: Path, args: list[str], message: str) -> None:
-    assert_refused(invoke("profile", "--gpx", v_track(tmp_path), *args), message)
+def test_option_errors(tmp_path: Path, args: str, message: str) -> None:
+    assert_refused(profile(args, gpx=v_track(tmp_path)), message)
 
 
 def test_line_needs_a_dem_and_one_trail(tmp_path: Path, diagonal: Path) -> None:
-    assert_refused(invoke("profile", "--line", diagonal, *CUT), "trail.geojson: --line needs")
-    assert_refused(invoke("profile", *CUT), "give the trail as --gpx")
+    assert_refused(profile(CUT, line=diagonal), "trail.geojson: --line needs")
+    assert_refused(profile(CUT), "give the trail as --gpx")
 
 
 def test_too_steep_for_a_scenario(tmp_path: Path) -> None:
     cliff = write_gpx(tmp_path / "cliff.gpx", [(-123.0, 45.0, 0.0), (-123.0, 45.0001, 50.0)])
     # 50 m up over 11.1 m: 450 %
-    assert_refused(invoke("profile", "--gpx", cliff, *CUT), "cliff.gpx: segment 1 has a slope")
+    assert_refused(profile(CUT, gpx=cliff), "cliff.gpx: segment 1 has a slope")
 
 
 def test_terrain_error_is_the_only_exception(tmp_path: Path) -> None:
     with pytest.raises(TerrainError, match="nowhere.gpx: file not found"):
         build_profile(gpx=tmp_path / "nowhere.gpx")
+
+
+# --- the web upload's request handling (profile_from_upload) ----------------------------
+
+
+def test_upload_of_a_gpx_track(tmp_path: Path) -> None:
+    gpx = v_track(tmp_path)
+    form = {"units": "si", "slope_break": "2", "min_length": "50", "cone_index": "700"}
+    answer = profile_from_upload({"gpx": ("v.gpx", gpx.read_bytes())}, form)
+    arc = meridian_arc(45.0, 45.005)
+    # the same two segments as the command gives: +4.499 %, −2.699 % (rounded to 2 digits)
+    assert [s["slope"] for s in answer["segments"]] == [round(2500 / arc, 2), round(-1500 / arc, 2)]
+    assert answer["units"] == "si"
+    assert answer["total_distance"] == pytest.approx(
+        math.hypot(arc, 25.0) + math.hypot(arc, 15.0), abs=0.02
+    )
+    # the chart's profile: all 11 points, 0 to 1111.3 m, elevations 100 … 125 … 110
+    assert len(answer["profile"]["horizontal"]) == 11
+    assert answer["profile"]["elevation"][:6] == [100.0, 105.0, 110.0, 115.0, 120.0, 125.0]
+    assert answer["profile"]["elevation"][-1] == 110.0
+
+
+def test_upload_of_a_line_and_a_dem(dem: Path, diagonal: Path) -> None:
+    files = {"line": ("trail.geojson", diagonal.read_bytes()), "dem": ("dem.tif", dem.read_bytes())}
+    form = {"units": "us", "segment_length": 500, "cone_index": 120, "reverse": "true"}
+    answer = profile_from_upload(files, form)
+    # reversed: downhill loaded at 9.8955 %, 7 × 500 ft and 231.5 ft
+    assert [s["slope"] for s in answer["segments"]] == [-9.9] * 8
+    # √((800√2/k)² + 112²) = √(1131.82² + 112²) = 1137.35 m = 3731.5 ft
+    total_ft = math.hypot(800 * math.sqrt(2) / k_mid(), 112) / 0.3048
+    assert answer["total_distance"] == pytest.approx(total_ft, abs=0.02)
+    # the chart's elevations in feet: from 100 + 0.08·900 + 0.06·900 = 226 m = 741.47 ft
+    assert answer["profile"]["elevation"][0] == pytest.approx(226 / 0.3048, abs=0.01)
+
+
+@pytest.mark.parametrize(
+    ("files", "form", "message"),
+    [
+        ({"gpx": ("mine.gpx", b"<gpx")}, {"segment_length": 5}, "mine.gpx: not a GPX"),
+        ({"gpx": ("a.gpx", b"")}, {"min_length": "ten"}, "min_length = 'ten': not a number"),
+        ({"gpx": ("a.gpx", b"")}, {"colour": "red"}, "unknown field 'colour'"),
+        ({"shp": ("a.shp", b"")}, {}, "unknown file field 'shp'"),
+        ({"gpx": ("a.gpx", b"")}, {"units": "metric"}, "units = 'metric': allowed: us, si"),
+    ],
+)
+def test_upload_errors_name_the_uploaded_file(
+    files: dict[str, tuple[str, bytes]], form: dict[str, Any], message: str
+) -> None:
+    with pytest.raises(TerrainError) as info:
+        profile_from_upload(files, form)
+    assert str(info.value).startswith(message)
+    assert "skidpc-profile-" not in str(info.value)  # no temporary folder in the message
+
+
+# --- more ways in -----------------------------------------------------------------------
+
+
+def test_gpx_with_a_dem_takes_the_dem_elevations(dem: Path, tmp_path: Path) -> None:
+    # elevations in the track (0 m everywhere) are not used when a DEM is given
+    gpx = write_gpx(tmp_path / "t.gpx", [(*lonlat(*P1), 0.0), (*lonlat(*P2), 0.0)])
+    segments = si(gpx=gpx, dem=dem, segment_length=5000.0)
+    assert segments[0]["slope"] == pytest.approx(GRID_SLOPE * k_mid(), abs=1e-4)
+
+
+def test_elevation_units_in_feet(dem: Path, diagonal: Path) -> None:
+    # the same numbers read as feet: every rise × 0.3048, so the slope 9.8955·0.3048 %
+    metres = si(line=diagonal, dem=dem, segment_length=5000.0)[0]["slope"]
+    feet = si(line=diagonal, dem=dem, segment_length=5000.0, elevation_unit="ft")[0]["slope"]
+    assert feet == pytest.approx(metres * 0.3048, rel=1e-9)
+
+
+def test_nodata_in_the_cone_index_raster(dem: Path, diagonal: Path, tmp_path: Path) -> None:
+    ci = write_raster(
+        tmp_path / "ci.tif", lambda x, y: np.where(x > 500_700, np.nan, 100.0), nodata=float("nan")
+    )
+    r = profile("--segment-length 100", dem=dem, line=diagonal, cone_index_raster=ci)
+    assert_refused(r, "ci.tif: nodata under the line at")
+
+
+def test_a_dem_in_geographic_coordinates(tmp_path: Path) -> None:
+    from affine import Affine
+
+    # 0.0001° cells from 123.01° W, 45.02° N; z rises 1 m per cell northwards, so due north
+    # the slope is 1 m over one cell's meridian arc, 100/11.11318 = 8.9983 %
+    step = 0.0001
+    grid = Affine(step, 0.0, -123.01, 0.0, -step, 45.02)
+    dem = write_raster(
+        tmp_path / "geo.tif", lambda x, y: (y - 45.0) / step, crs="EPSG:4326", grid=grid
+    )
+    line = tmp_path / "north.geojson"
+    line.write_text(
+        json.dumps({"type": "LineString", "coordinates": [[-123.0, 45.005], [-123.0, 45.015]]})
+    )
+    segments = si(line=line, dem=dem, segment_length=5000.0)
+    assert segments[0]["slope"] == pytest.approx(100 / meridian_arc(45.01, 45.01 + step), rel=1e-4)
