@@ -39,11 +39,12 @@ def breaks_by_slope(
     """Breaks at points of the profile where the grade changes by more than
     ``slope_break`` percentage points, no segment shorter than ``min_length`` (m).
 
-    Top-down, as Douglas and Peucker (1973) simplify a line, in the (h, z) plane: a
-    piece is split at the point farthest (vertically) from its chord among those that
-    leave both parts at least ``min_length`` long, when the two parts' grades differ by
-    more than ``slope_break``; then neighbours whose grades differ by no more than that
-    are joined, closest grades first. On a V-shaped profile the break is the vertex.
+    Top-down, in the manner of Douglas and Peucker's (1973) line simplification, in the
+    (h, z) plane: a piece is split at the point where the grades of its two parts (their
+    chords) differ most, among the points that leave both parts at least ``min_length``
+    long, when they differ by more than ``slope_break``; then neighbours whose grades
+    differ by no more than that are joined, closest grades first. On a V-shaped profile
+    the break is the vertex (the two parts' grades differ most there, by the full change).
     """
     s, hh, zz = (np.asarray(a, dtype=float) for a in (along, h, z))
     cuts = {0, s.size - 1}
@@ -65,12 +66,15 @@ def _grade(h: FloatArray, z: FloatArray, a: int, b: int) -> float:
 def _split_point(
     s: FloatArray, h: FloatArray, z: FloatArray, a: int, b: int, min_length: float
 ) -> int | None:
+    """The point between ``a`` and ``b`` whose two sides' grades differ most, among those
+    leaving both sides at least ``min_length`` long; None when there is none."""
     k = np.arange(a + 1, b)
     k = k[(s[k] - s[a] >= min_length) & (s[b] - s[k] >= min_length)]
     if k.size == 0:
         return None
-    chord = z[a] + (z[b] - z[a]) * (h[k] - h[a]) / (h[b] - h[a])
-    return int(k[np.argmax(np.abs(z[k] - chord))])
+    left = (z[k] - z[a]) / (h[k] - h[a])
+    right = (z[b] - z[k]) / (h[b] - h[k])
+    return int(k[np.argmax(np.abs(left - right))])
 
 
 def _join_similar(idx: list[int], h: FloatArray, z: FloatArray, slope_break: float) -> list[int]:
