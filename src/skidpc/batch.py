@@ -38,6 +38,7 @@ if TYPE_CHECKING:  # pragma: no cover
 __all__ = [
     "MAX_LOAD_COLUMNS",
     "PARTITION_ROWS",
+    "PARTITION_ROWS_MAX_LOAD",
     "PRESET",
     "SCENARIO",
     "TableError",
@@ -50,6 +51,9 @@ SCENARIO = "scenario"
 PRESET = "vehicle.preset"
 #: Rows of one base and one set of given columns per evaluation (and per Dask task).
 PARTITION_ROWS = 2_500
+#: The same with ``max_load`` (a search per row, some 40-150 ms): small tasks keep every
+#: Dask worker busy and the progress bar moving.
+PARTITION_ROWS_MAX_LOAD = 20
 #: Columns added by ``max_load=True`` (extensions.md C-3, in the row's units).
 MAX_LOAD_COLUMNS = ("max_load", "max_load_binding", "max_load_segment")
 #: Text fields a sweep varies; any other text value is part of the row's base.
@@ -372,7 +376,7 @@ def run_batch(
     progress: Progress | None = None,
     preset_resolver: PresetResolver | None = None,
     row_numbers: Sequence[int] | None = None,
-    partition_rows: int = PARTITION_ROWS,
+    partition_rows: int | None = None,
 ) -> pd.DataFrame:
     """Every row of ``table`` as a variant of its base scenario; one result row per input
     row, in input order.
@@ -389,6 +393,8 @@ def run_batch(
         function on the workers (which need skidpc installed), gathered in input order.
     progress : called with the number of rows each finished partition held.
     row_numbers : the numbers messages give the rows (default 1, 2, … as a user counts).
+    partition_rows : rows per evaluation and per task (default :data:`PARTITION_ROWS`, or
+        :data:`PARTITION_ROWS_MAX_LOAD` with ``max_load``); the results do not depend on it.
 
     Returns the ``row`` number, the table's columns, ``units``, ``ok``, ``error_code``,
     ``error_segment`` (1-based, -1 for none), ``error_message`` (``"row N: …"``, with the
@@ -402,7 +408,8 @@ def run_batch(
     numbers = np.arange(1, n + 1) if row_numbers is None else np.asarray(row_numbers)
     if numbers.shape != (n,):
         raise ValueError("row_numbers: give one number per row")
-    groups, parts = plan(table, base, root or Path.cwd(), preset_resolver, partition_rows)
+    size = partition_rows or (PARTITION_ROWS_MAX_LOAD if max_load else PARTITION_ROWS)
+    groups, parts = plan(table, base, root or Path.cwd(), preset_resolver, size)
     tick = progress or (lambda _: None)
     pieces: list[pd.DataFrame] = []
     for g in groups:
