@@ -23,6 +23,7 @@ from .common import (
     fail_invalid,
     load_all,
 )
+from .files import check_files
 
 if TYPE_CHECKING:  # pragma: no cover
     from ..export import Trail
@@ -110,6 +111,7 @@ def run_command(
         fmt = Format.xlsx if output and output.suffix.lower() == ".xlsx" else Format.table
     if plot is not None and len(files) != 1:
         raise fail_invalid("--plot draws one scenario; give one file")
+    check_files(files, [("-o", output), ("--plot", plot)])
     trails = _analyse(load_all(files, catalog), units)
     if plot is not None:
         _plot(trails[0], plot)
@@ -133,6 +135,7 @@ def validate_command(
     catalog: CatalogOption = None,
 ) -> None:
     """Check scenario files without running them (exit 2 when one is invalid)."""
+    check_files(files)
     scenarios = load_all(files, catalog)
     out = console()
     for path, sc in scenarios:
@@ -168,6 +171,7 @@ def rut_command(
     from ..analysis import rut_curves
     from ..report import print_result
 
+    check_files([file])
     ((path, sc),) = load_all([file], catalog)
     system: UnitSystem = units.value if units else sc.units
     if not sc.wants_rut:

@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ..units import input_from_us
+from ..units import input_from_us, input_to_us
 from . import rules
 from .extensions import WHEELED_MAX_LOAD_FIELDS, WHEELED_OPERATION_FIELDS
 
@@ -162,6 +162,15 @@ def _max_load(sc: Scenario) -> str | None:
     ml = sc.max_load
     if ml is None:
         return None
+    weight_lb = float(input_to_us(sc.vehicle.weight, "weight", sc.units))
+    if not weight_lb <= rules.MAX_LOAD_SEARCH_WEIGHT:
+        cap = float(input_from_us(rules.MAX_LOAD_SEARCH_WEIGHT, "weight", sc.units))
+        unit = "lb" if sc.units == "us" else "kg"
+        return (
+            f"vehicle.weight = {sc.vehicle.weight!r}: too heavy for the maximum-load search "
+            f"([max_load] scans turn weights up to 3 x the machine's weight every 100 lb); "
+            f"at most {cap:g} {unit} with a [max_load] table"
+        )
     if not rules.max_slip_ok(ml.max_slip, sc.traction_model, tracked=sc.is_tracked):
         low = float(rules.lowest_max_slip(sc.traction_model, tracked=sc.is_tracked))
         model = "a tracked machine" if sc.is_tracked else f"the {sc.traction_model} traction model"

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import difflib
 import math
+import re
 from collections.abc import Iterable, Mapping
 from typing import Any
 
@@ -35,30 +36,91 @@ from .schema import (
     TrackedSkidder,
 )
 
+#: The most characters of a bad value a line echoes (then "…").
+MAX_ECHO = 100
+#: The most problems one report lists; then "… and N more problems".
+MAX_PROBLEMS = 50
+#: The longest line a refusal keeps (a safety net: lines echo at most MAX_ECHO of a value).
+MAX_LINE = 1000
+#: The largest integer a field takes: floats hold integers exactly up to 2**53.
+MAX_INTEGER = 2**53
+
+
+def shown(value: Any) -> str:
+    """``repr(value)`` for a line: at most :data:`MAX_ECHO` characters (then "…"), lone
+    surrogates escaped, an integer too long to print named by its size."""
+    try:
+        text = repr(value)
+    except (ValueError, RecursionError):  # an int over Python's 4300-digit limit
+        text = f"<an integer of {value.bit_length()} bits>" if isinstance(value, int) else "…"
+    return text if len(text) <= MAX_ECHO else text[: MAX_ECHO - 1] + "…"
+
+
+def _clean_line(line: str) -> str:
+    """A line that encodes as UTF-8 and is at most :data:`MAX_LINE` characters."""
+    line = line.encode("utf-8", "backslashreplace").decode("utf-8")
+    return line if len(line) <= MAX_LINE else line[: MAX_LINE - 1] + "…"
+
+
+def _is_more_line(line: str) -> bool:
+    return line.startswith("… and ") and line.rstrip("s").endswith("more problem")
+
+
+def capped(problems: list[str], count: int | None = None) -> list[str]:
+    """At most :data:`MAX_PROBLEMS` lines, then one line saying how many more there are
+    (of ``count`` problems in all; default: the lines given)."""
+    lines = [p for p in problems if not _is_more_line(p)]
+    total = len(lines) if count is None else max(count, len(lines))
+    lines = lines[:MAX_PROBLEMS]
+    more = total - len(lines)
+    if more > 0:
+        lines.append(f"… and {more} more problem{'s' if more != 1 else ''}")
+    return lines
+
 
 class ScenarioError(Exception):
-    """A scenario that cannot be read or is invalid; ``problems`` are lines for the user."""
+    """A scenario that cannot be read or is invalid; ``problems`` are lines for the user.
 
-    def __init__(self, source: str, problems: list[str]):
+    The lines are capped (:data:`MAX_PROBLEMS`, then "… and N more problems"); ``count``
+    is the number of problems found (give it when ``problems`` is already capped).
+    """
+
+    def __init__(self, source: str, problems: list[str], count: int | None = None):
         self.source = source
-        self.problems = problems
-        super().__init__(f"{source}: " + "; ".join(problems))
+        real = [p for p in problems if not _is_more_line(p)]
+        self.count = len(real) if count is None else max(count, len(real))
+        self.problems = capped([_clean_line(p) for p in real], self.count)
+        super().__init__(f"{source}: " + "; ".join(self.problems))
 
     def report(self) -> str:
         lines = [
-            f"{self.source}: invalid scenario ({len(self.problems)} problem"
-            f"{'s' if len(self.problems) != 1 else ''})"
+            f"{self.source}: invalid scenario ({self.count} problem"
+            f"{'s' if self.count != 1 else ''})"
         ]
         lines += [f"  - {p}" for p in self.problems]
         return "\n".join(lines)
 
 
+_PLAIN_NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]{0,63}")
+
+
+def plain_name(name: object) -> bool:
+    """A field name a path can show: an identifier of at most 64 characters."""
+    return isinstance(name, str) and _PLAIN_NAME.fullmatch(name) is not None
+
+
 def format_path(loc: Iterable[int | str]) -> str:
-    """``('segment', 2, 'cone_index')`` → ``segment[3].cone_index`` (segments from 1)."""
+    """``('segment', 2, 'cone_index')`` → ``segment[3].cone_index`` (segments from 1).
+
+    The path stops before a name that is not an identifier (a key with a lone surrogate,
+    a 500-character key): the line then names the table holding it.
+    """
     out = ""
     for part in loc:
         if isinstance(part, int):
             out += f"[{part + 1}]"
+        elif not plain_name(part):
+            break
         else:
             out += ("." if out else "") + part
     return out
@@ -111,7 +173,8 @@ def describe_error(err: Mapping[str, Any], raw: Mapping[str, Any]) -> str:
     path = format_path(loc)
     etype = err["type"]
     found, value = _lookup(raw, loc)
-    given = f" = {value!r}" if found and not isinstance(value, dict | list) else ""
+    plain = all(plain_name(p) for p in loc if not isinstance(p, int))
+    given = f" = {shown(value)}" if found and plain and not isinstance(value, dict | list) else ""
     if etype == "extra_forbidden":
         name = str(loc[-1])
         kind = raw["vehicle"].get("kind") if isinstance(raw.get("vehicle"), Mapping) else None
@@ -134,14 +197,15 @@ def describe_error(err: Mapping[str, Any], raw: Mapping[str, Any]) -> str:
         allowed = _allowed_fields(raw, loc)
         near = difflib.get_close_matches(name, allowed, n=1, cutoff=0.6)
         hint = f"; did you mean '{near[0]}'?" if near else ""
-        return f"{path}: unknown field '{name}'{hint} (allowed: {', '.join(allowed)})"
+        given_name = f"'{name}'" if plain_name(name) else shown(name)
+        return f"{path}: unknown field {given_name}{hint} (allowed: {', '.join(allowed)})"
     if etype == "missing":
         return f"{path}: required field is missing"
     if etype == "union_tag_not_found":
         return f"vehicle.kind: required field is missing; allowed: {', '.join(VEHICLE_KINDS)}"
     if etype == "union_tag_invalid":
         kind = raw["vehicle"].get("kind")
-        return f"vehicle.kind = {kind!r}: unknown vehicle kind; allowed: {', '.join(VEHICLE_KINDS)}"
+        return f"vehicle.kind = {shown(kind)}: unknown vehicle kind; allowed: {', '.join(VEHICLE_KINDS)}"
     if etype in ("finite_number",):
         return f"{path}{given}: must be a finite number (not NaN or infinity)"
     msg = str(err["msg"])
@@ -158,9 +222,20 @@ def describe_error(err: Mapping[str, Any], raw: Mapping[str, Any]) -> str:
 MAX_DEPTH = 8
 
 
+def _has_lone_surrogate(text: str) -> bool:
+    try:
+        text.encode("utf-8")
+    except UnicodeEncodeError:
+        return True
+    return False
+
+
 def _find_non_finite(data: Any, loc: tuple[int | str, ...] = ()) -> list[str]:
-    """NaN/inf anywhere in the raw data (pydantic stops at the union otherwise), and
-    data nested deeper than any scenario (refused before it reaches pydantic)."""
+    """What pydantic would not word by path, found in the raw data before it: NaN/inf
+    anywhere (pydantic stops at the union otherwise), integers beyond ±2**53 (as out of
+    range, not an OverflowError later), text that is not valid Unicode (a lone surrogate:
+    refused, so every result encodes as UTF-8 JSON), and data nested deeper than any
+    scenario."""
     out: list[str] = []
     stack: list[tuple[Any, tuple[int | str, ...]]] = [(data, loc)]
     while stack:
@@ -168,6 +243,16 @@ def _find_non_finite(data: Any, loc: tuple[int | str, ...] = ()) -> list[str]:
         if isinstance(value, float) and not math.isfinite(value):
             out.append(
                 f"{format_path(at)} = {value!r}: must be a finite number (not NaN or infinity)"
+            )
+        elif isinstance(value, int) and not isinstance(value, bool) and abs(value) > MAX_INTEGER:
+            out.append(
+                f"{format_path(at)} = {shown(value)}: out of range (no field takes a number "
+                f"this large; integers are taken up to ±2**53 = {MAX_INTEGER})"
+            )
+        elif isinstance(value, str) and _has_lone_surrogate(value):
+            out.append(
+                f"{format_path(at)} = {shown(value)}: not valid Unicode text (a lone "
+                "surrogate); the scenario's text must encode as UTF-8"
             )
         elif isinstance(value, Mapping | list) and len(at) >= MAX_DEPTH:
             out.append(f"{format_path(at)}: nested too deeply for a scenario")

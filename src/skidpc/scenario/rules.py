@@ -112,6 +112,9 @@ DEFAULT_MAX_SLIP = 0.55  # C-3
 HIGHEST_MAX_SLIP = 0.55
 LOWEST_MAX_SLIP = {"ashmore": 0.0911, "brixius": 0.002, "wismer_luth": 0.002}
 LOWEST_MAX_SLIP_TRACKED = 0.002
+#: The heaviest machine the maximum-load search takes [lb] (C-3): its grid runs from 0 to
+#: 3 x the weight every 100 lb, 15,001 loads per segment at this weight.
+MAX_LOAD_SEARCH_WEIGHT = 500_000.0
 
 
 def lowest_max_slip(traction: Any, *, tracked: bool) -> Any:

@@ -53,7 +53,8 @@ def us_form(sc: Scenario, source: str = "scenario") -> Scenario:
     try:
         return _validate(convert_tree(sc.model_dump(), sc.units), source)
     except ScenarioError as exc:
-        raise ScenarioError(source, [p + US_FORM_NOTE for p in exc.problems]) from None
+        noted = [p + US_FORM_NOTE for p in exc.problems if not p.startswith("… and ")]
+        raise ScenarioError(source, noted, exc.count) from None
 
 
 def validate_scenario(raw: Any, source: str = "scenario") -> Scenario:

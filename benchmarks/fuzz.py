@@ -1,0 +1,441 @@
+"""Fuzz harness of issue 15: hostile and extreme scenarios through validation and analysis.
+
+Library-free (the standard library and skidpc only). Each case is either a single-field
+mutation of a seed scenario (the examples and the worked cases, Part C included) or a
+scenario generated inside the documented ranges from a seed of each vehicle kind. Every
+case must end in one of:
+
+* ``refused`` — validation raises :class:`skidpc.ScenarioError`, every line starts with a
+  field path, and for a single-field mutation one line names that field (or a table
+  holding it, with the field's name in the line, or a part of it);
+* ``ran`` / ``ran_error`` — the analysis returns a result (ok, or stopped on a physical
+  failure) whose numbers are all finite, whose rut curves are finite, whose summary nulls
+  (a volume unit with its log weight given) carry a diagnostic, and whose JSON encodes
+  to UTF-8;
+
+with no exception and within a per-case time budget. Anything else is a failure, counted
+by kind, with the smallest example of each distinct failure::
+
+    python benchmarks/fuzz.py --n 100000 --seed 1 [--workers 2] [--report fuzz.json]
+"""
+
+from __future__ import annotations
+
+import argparse
+import copy
+import json
+import math
+import random
+import re
+import signal
+import sys
+import time
+import traceback
+import warnings
+from collections import Counter
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Any
+
+ROOT = Path(__file__).resolve().parents[1]
+SEED_GLOBS = ("examples/*.toml", "tests/cases/*.toml", "tests/cases/ext/*.toml")
+#: A line of a refusal starts with a field path: ``segment[3].cone_index``, ``vehicle``.
+PATH_RE = re.compile(r"^([A-Za-z_]\w*(?:\[\d+\])*(?:\.[A-Za-z_]\w*(?:\[\d+\])*)*)(?=[ :=(]|$)")
+#: The line that ends a capped report.
+MORE_RE = re.compile(r"^… and \d+ more problems?$")
+Loc = tuple[int | str, ...]
+
+_PATH_CACHE: dict[str, list[dict[str, Any]]] = {}
+
+
+def seeds() -> list[tuple[str, dict[str, Any]]]:
+    """(name, raw data) of every seed scenario file."""
+    from skidpc.scenario import read_raw
+
+    out = []
+    for pattern in SEED_GLOBS:
+        for path in sorted(ROOT.glob(pattern)):
+            out.append((str(path.relative_to(ROOT)), read_raw(path)))
+    return out
+
+
+def fmt(loc: Loc) -> str:
+    """``('segment', 2, 'cone_index')`` → ``segment[3].cone_index``."""
+    out = ""
+    for part in loc:
+        out += f"[{part + 1}]" if isinstance(part, int) else ("." if out else "") + str(part)
+    return out
+
+
+def leaves(data: Any, at: Loc = ()) -> Iterator[Loc]:
+    """Every field of the scenario (tables' own fields and scalars), depth first."""
+    if isinstance(data, dict):
+        for k, v in data.items():
+            yield (*at, k)
+            yield from leaves(v, (*at, k))
+    elif isinstance(data, list):
+        for i, v in enumerate(data):
+            if isinstance(v, dict):
+                yield from leaves(v, (*at, i))
+
+
+def get(data: Any, loc: Loc) -> Any:
+    for part in loc:
+        data = data[part]
+    return data
+
+
+def deep(depth: int) -> Any:
+    value: Any = 1
+    for _ in range(depth):
+        value = [value]
+    return value
+
+
+# --------------------------------------------------------------------------- mutations
+def _number_mutations(value: float) -> list[tuple[str, Any]]:
+    mag = abs(value) or 1.0
+    return [
+        ("out_of_range", -mag * 1000),
+        ("out_of_range", mag * 1e6),
+        ("out_of_range", 150.0),
+        ("huge", 1e308),
+        ("huge", 1.7e308),
+        ("huge", 1e200),
+        ("huge_int", 10**400),
+        ("huge_int", 2**64),
+        ("huge_int", 10**18),
+        ("tiny", 1e-300),
+        ("tiny", 5e-324),
+        ("tiny", mag * 1e-9),
+        ("negative", -mag),
+        ("negative", -1e-12),
+        ("zero", 0),
+        ("zero", 0.0),
+        ("scaled", value * 10),
+        ("scaled", value / 10),
+    ]
+
+
+_GENERIC = [
+    ("wrong_type", "abc"),
+    ("wrong_type", [1, 2]),
+    ("wrong_type", {"a": 1}),
+    ("wrong_type", True),
+    ("wrong_type", None),
+    ("nan_string", "NaN"),
+    ("nan_string", "inf"),
+    ("nan_string", "-Infinity"),
+    ("nan_float", math.nan),
+    ("nan_float", math.inf),
+    ("long_string", "x" * 200_000),
+    ("long_string", "9" * 5000),
+    ("lone_surrogate", "\ud800"),
+    ("lone_surrogate", "ok\udfff"),
+    ("deep_nesting", deep(5000)),
+    ("deep_nesting", {"a": {"b": {"c": {"d": {"e": {"f": {"g": {"h": {"i": 1}}}}}}}}}),
+]
+
+
+def mutation(rng: random.Random, raw: dict[str, Any]) -> tuple[dict[str, Any], str, Loc, Any]:
+    """A single-field mutation of ``raw``: (data, kind, the field's location, value)."""
+    data = copy.deepcopy(raw)
+    locs = list(leaves(data))
+    loc = rng.choice(locs)
+    parent, key = get(data, loc[:-1]), loc[-1]
+    roll = rng.random()
+    if roll < 0.06:
+        del parent[key]
+        return data, "missing", loc, None
+    if roll < 0.10:
+        table = parent if not isinstance(get(data, loc), dict) else get(data, loc)
+        at = loc[:-1] if table is parent else loc
+        name = rng.choice(["zzz_extra", "weight_", "\ud800", "x" * 500])
+        table[name] = 1
+        return data, "extra", (*at, name), 1
+    value = parent[key]
+    options = list(_GENERIC)
+    if isinstance(value, int | float) and not isinstance(value, bool):
+        options += _number_mutations(float(value)) * 2
+    kind, new = rng.choice(options)
+    parent[key] = new
+    return data, kind, loc, new
+
+
+# --------------------------------------------------------------------------- generation
+def _perturb(rng: random.Random, section: str, key: str, value: Any) -> Any:
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        return value
+    if key == "slope":
+        return round(rng.uniform(-60, 60), 2)
+    if key == "cone_index":
+        psi = rng.uniform(15, 400)
+        return psi * (6.894757 if section == "si" else 1.0)
+    if key == "turn_weight":
+        return rng.choice([0.0, value * rng.uniform(0, 3)])
+    if key in ("driveline_efficiency", "workpace"):
+        return rng.uniform(30, 100)
+    if key == "delay":
+        return rng.uniform(0, 60)
+    if key in ("ply_rating",) or isinstance(value, int):
+        return max(1, int(value * rng.uniform(0.5, 2)))
+    if key in ("cg_x", "hitch_x"):
+        return value * rng.uniform(-1, 2)
+    if value == 0:
+        return rng.choice([0.0, rng.uniform(0, 10)])
+    return value * math.exp(rng.uniform(-1.2, 1.2))
+
+
+def _walk_perturb(rng: random.Random, data: Any, units: str) -> Any:
+    if isinstance(data, dict):
+        return {
+            k: _walk_perturb(rng, v, units)
+            if isinstance(v, dict | list)
+            else _perturb(rng, units, k, v)
+            for k, v in data.items()
+        }
+    if isinstance(data, list):
+        return [_walk_perturb(rng, v, units) for v in data]
+    return data
+
+
+def generated(rng: random.Random, raw: dict[str, Any]) -> dict[str, Any]:
+    """A scenario inside the documented ranges built on a seed's machine and operation."""
+    units = raw.get("units", "us")
+    data = _walk_perturb(rng, copy.deepcopy(raw), units)
+    segs = data["segment"]
+    data["segment"] = [copy.deepcopy(rng.choice(segs)) for _ in range(rng.randint(1, 12))]
+    for s in data["segment"]:
+        s.update(_walk_perturb(rng, s, units))
+        s["soil"] = rng.choice(["fine", "coarse"])
+        s["traffic"] = rng.choice(["single", "multiple"])
+    tracked = data["vehicle"].get("kind") == "tracked_skidder"
+    if rng.random() < 0.2:
+        data["max_load"] = {}
+    if not tracked and rng.random() < 0.3:
+        data.setdefault("model", {})["traction"] = rng.choice(["ashmore", "brixius", "wismer_luth"])
+    if not tracked and rng.random() < 0.3:
+        data["operation"]["stopping_distance"] = rng.uniform(1, 60)
+    if rng.random() < 0.1:
+        data.setdefault("model", {})["log"] = "rigid"
+    return data
+
+
+# --------------------------------------------------------------------------- checks
+def _numbers(data: Any, at: str = "") -> Iterator[tuple[str, Any]]:
+    if isinstance(data, dict):
+        for k, v in data.items():
+            yield from _numbers(v, f"{at}.{k}" if at else str(k))
+    elif isinstance(data, list):
+        for v in data:
+            yield from _numbers(v, f"{at}[*]")
+    else:
+        yield at, data
+
+
+def check_refusal(problems: list[str], kind: str | None, loc: Loc | None) -> str | None:
+    """None when the refusal is well formed, else the failure's key."""
+    if not problems:
+        return "refusal_without_problems"
+    named = False
+    target = fmt(loc) if loc is not None else None
+    for line in problems:
+        if len(line) > 1000:
+            return "refusal_line_too_long"
+        try:
+            line.encode("utf-8")
+        except UnicodeEncodeError:
+            return "refusal_not_utf8"
+        if MORE_RE.match(line):
+            continue
+        m = PATH_RE.match(line)
+        if m is None:
+            return "refusal_line_without_path"
+        path = m.group(1)
+        if target is None:
+            continue
+        name = str(loc[-1]) if loc else ""
+        if (
+            path == target
+            or path.startswith(target + ".")
+            or path.startswith(target + "[")
+            or target.startswith(path)
+            and (name in line or kind == "missing")
+            or kind == "extra"
+            and target.startswith(path)
+            and "unknown field" in line
+        ):
+            named = True
+        elif kind == "missing" and loc is not None and path.startswith(fmt(loc[:-1])):
+            named = True  # a missing table's required fields, or what it made required
+    if target is not None and not named:
+        return "refusal_names_another_field"
+    return None
+
+
+def check_result(sc: Any, curves: Any, result: Any) -> str | None:
+    """None when every number is finite and every summary null has its reason."""
+    dump = result.model_dump(mode="python")
+    for at, value in _numbers(dump):
+        if isinstance(value, float) and not math.isfinite(value):
+            return f"non_finite:{at}"
+    if curves is not None:
+        for c in curves:
+            if not all(math.isfinite(float(x)) for x in c):
+                return "non_finite:rut_curve"
+    summary = dump.get("summary")
+    if summary is not None:
+        codes = {d["code"] for d in dump["diagnostics"]}
+        for unit in ("mbf", "ccf", "m3"):
+            given = getattr(sc.operation, f"weight_per_{unit}") is not None
+            for field in (f"production_{unit}_per_hour", f"cost_per_{unit}"):
+                if given and summary.get(field) is None and not codes:
+                    return f"null_without_diagnostic:summary.{field}"
+    try:
+        result.to_json().encode("utf-8")
+        json.dumps(result.in_units("si").to_dict(), allow_nan=False).encode("utf-8")
+    except (UnicodeEncodeError, ValueError) as exc:
+        return f"json:{type(exc).__name__}"
+    return None
+
+
+class CaseTimeoutError(Exception):
+    pass
+
+
+def _alarm(signum: int, frame: Any) -> None:
+    raise CaseTimeoutError
+
+
+def _where(exc: BaseException) -> str:
+    frames = traceback.extract_tb(exc.__traceback__)
+    inside = [f for f in frames if "skidpc" in f.filename] or frames
+    last = inside[-1] if inside else None
+    at = f"{Path(last.filename).name}:{last.name}" if last else "?"
+    return f"exception:{type(exc).__name__}:{at}"
+
+
+def run_case(raw: Any, kind: str | None, loc: Loc | None, budget: float) -> tuple[str, str | None]:
+    """(outcome, failure key or None) of one case."""
+    import skidpc
+    from skidpc.analysis import rut_curves
+
+    warnings.simplefilter("ignore")
+    signal.signal(signal.SIGALRM, _alarm)
+    signal.setitimer(signal.ITIMER_REAL, budget)
+    try:
+        try:
+            sc = skidpc.load(raw)
+        except skidpc.ScenarioError as exc:
+            return "refused", check_refusal(exc.problems, kind, loc)
+        result, curves, _ = rut_curves(sc)
+        outcome = "ran" if result.ok else "ran_error"
+        return outcome, check_result(sc, curves, result)
+    except CaseTimeoutError:
+        return "timeout", "timeout"
+    except Exception as exc:  # the harness's purpose: every exception is a finding
+        return "exception", _where(exc)
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+
+
+def describe(value: Any) -> str:
+    if isinstance(value, list) and value and isinstance(value[0], list):
+        return "[[[...]]] (deeply nested)"
+    try:
+        text = ascii(value)
+    except ValueError:
+        text = f"<int of {value.bit_length()} bits>"
+    return text if len(text) <= 80 else text[:77] + "..."
+
+
+def cases(n: int, seed: int) -> Iterator[tuple[int, Any, str | None, Loc | None, str]]:
+    """(i, raw, mutation kind or None, location or None, description) of n cases."""
+    rng = random.Random(seed)
+    pool = seeds()
+    for i in range(n):
+        name, raw = pool[rng.randrange(len(pool))]
+        if rng.random() < 0.25:
+            yield i, generated(rng, raw), None, None, f"{name}: generated"
+        else:
+            data, kind, loc, value = mutation(rng, raw)
+            yield (
+                i,
+                data,
+                kind,
+                loc,
+                f"{name}: {kind} {ascii(fmt(loc))[1:-1][:120]} = {describe(value)}",
+            )
+
+
+def _worker(args: tuple[int, int, int, float]) -> dict[str, Any]:
+    start, count, seed, budget = args
+    outcomes: Counter[str] = Counter()
+    failures: dict[str, tuple[int, str]] = {}
+    for _, raw, kind, loc, text in cases(start + count, seed):
+        if _ < start:
+            continue
+        outcome, failure = run_case(raw, kind, loc, budget)
+        outcomes[outcome] += 1
+        if failure is not None:
+            outcomes["failures"] += 1
+            size = len(text)
+            if failure not in failures or size < failures[failure][0]:
+                failures[failure] = (size, text)
+            failures[failure + "#count"] = (failures.get(failure + "#count", (0, ""))[0] + 1, "")
+    return {"outcomes": dict(outcomes), "failures": failures}
+
+
+def fuzz(n: int, seed: int, budget: float = 10.0, workers: int = 1) -> dict[str, Any]:
+    """Run ``n`` cases; counts by outcome and the distinct failures (count, example)."""
+    chunks = max(1, workers)
+    step = -(-n // chunks)
+    jobs = [(k * step, min(step, n - k * step), seed, budget) for k in range(chunks)]
+    jobs = [j for j in jobs if j[1] > 0]
+    if workers > 1:
+        import multiprocessing
+
+        with multiprocessing.get_context("fork").Pool(workers) as pool:
+            parts = pool.map(_worker, jobs)
+    else:
+        parts = [_worker(j) for j in jobs]
+    outcomes: Counter[str] = Counter()
+    merged: dict[str, dict[str, Any]] = {}
+    for part in parts:
+        outcomes.update(part["outcomes"])
+        for key, (size, text) in part["failures"].items():
+            if key.endswith("#count"):
+                continue
+            entry = merged.setdefault(key, {"count": 0, "example": text, "size": size})
+            entry["count"] += part["failures"][key + "#count"][0]
+            if size < entry["size"]:
+                entry.update(example=text, size=size)
+    for entry in merged.values():
+        del entry["size"]
+    return {"cases": n, "seed": seed, "outcomes": dict(outcomes), "failures": merged}
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--n", type=int, default=10_000)
+    parser.add_argument("--seed", type=int, default=1)
+    parser.add_argument("--budget", type=float, default=10.0, help="seconds per case")
+    parser.add_argument("--workers", type=int, default=1)
+    parser.add_argument("--report", type=Path, help="write the figures as JSON here")
+    args = parser.parse_args(argv)
+    t0 = time.perf_counter()
+    report = fuzz(args.n, args.seed, args.budget, args.workers)
+    report["seconds"] = round(time.perf_counter() - t0, 1)
+    print(f"{report['cases']} cases, seed {report['seed']}, {report['seconds']} s")
+    for outcome, count in sorted(report["outcomes"].items()):
+        print(f"  {outcome:12s} {count}")
+    print(f"distinct failures: {len(report['failures'])}")
+    for key, entry in sorted(report["failures"].items(), key=lambda kv: -kv[1]["count"]):
+        print(f"  {entry['count']:6d}  {key}\n          e.g. {entry['example']}")
+    if args.report is not None:
+        args.report.write_text(json.dumps(report, indent=2, ensure_ascii=True) + "\n")
+    return 1 if report["failures"] else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
