@@ -342,19 +342,15 @@ def test_gpx_slope_breaks_at_the_vertex_and_reverse(tmp_path: Path) -> None:
 
 
 def test_into_a_scenario_validates_and_runs(dem: Path, diagonal: Path, tmp_path: Path) -> None:
-    out = tmp_path / "new.toml"
-    r = profile(
-        "--reverse --segment-length 1000 --cone-index 150 --max-rut-depth 6",
-        dem=dem,
-        line=diagonal,
-        into=EXAMPLES / "cable_skidder.toml",
-        o=out,
-    )
+    out, into = tmp_path / "new.toml", EXAMPLES / "cable_skidder.toml"
+    words = "--reverse --segment-length 1000 --cone-index 150 --max-rut-depth 6"
+    r = profile(words, dem=dem, line=diagonal, into=into, o=out)
     assert r.exit_code == 0, r.output
     data = tomllib.loads(out.read_text())
-    assert (
-        data["vehicle"] == tomllib.loads((EXAMPLES / "cable_skidder.toml").read_text())["vehicle"]
-    )
+    assert data["vehicle"] == tomllib.loads(into.read_text())["vehicle"]
+    # -o NEW.json writes the same scenario as JSON
+    assert profile(words, dem=dem, line=diagonal, into=into, o=tmp_path / "n.json").exit_code == 0
+    assert json.loads((tmp_path / "n.json").read_text()) == data
     # reversed: downhill loaded, −9.9 %, 1000 ft and the rest (3731.5 − 3000 = 731.5 ft)
     assert [s["slope"] for s in data["segment"]] == [-9.9] * 4
     assert invoke("validate", out).exit_code == 0

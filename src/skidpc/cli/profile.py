@@ -57,10 +57,10 @@ def _read_into(into: Path, units: Units | None) -> tuple[dict[str, Any], str]:
     return raw, system
 
 
-def _merged(raw: dict[str, Any], tables: list[dict[str, Any]], into: Path, catalog: Any) -> str:
+def _merged(
+    raw: dict[str, Any], tables: list[dict[str, Any]], into: Path, catalog: Any
+) -> dict[str, Any]:
     """The scenario with its segments replaced, checked as ``skidpc validate`` does."""
-    import tomli_w
-
     from ..scenario import ScenarioError
     from ..scenario.files import apply_preset
     from ..scenario.validate import validate_scenario
@@ -70,7 +70,19 @@ def _merged(raw: dict[str, Any], tables: list[dict[str, Any]], into: Path, catal
         validate_scenario(apply_preset(merged, lazy_resolver(catalog), str(into)), str(into))
     except ScenarioError as exc:
         raise fail_invalid(exc.report()) from None
-    return tomli_w.dumps(merged)
+    return merged
+
+
+def _write(data: dict[str, Any], header: str, output: Path | None) -> None:
+    """TOML after the header comment, or JSON (no comment) for an ``-o *.json`` file."""
+    if output is not None and output.suffix.lower() == ".json":
+        import json
+
+        emit(json.dumps(data, indent=2) + "\n", output)
+        return
+    import tomli_w
+
+    emit(header + tomli_w.dumps(data), output)
 
 
 GpxOption = Annotated[
@@ -174,11 +186,9 @@ def profile_command(
         raise refuse(str(exc)) from None
     header = _header(profile.source, reverse, tables, system)
     if raw is not None and into is not None:
-        emit(header + _merged(raw, tables, into, catalog), output)
+        _write(_merged(raw, tables, into, catalog), header, output)
     else:
-        import tomli_w
-
-        emit(header + tomli_w.dumps({"segment": tables}), output)
+        _write({"segment": tables}, header, output)
 
 
 def _header(source: str, reverse: bool, tables: list[dict[str, Any]], system: str) -> str:

@@ -154,8 +154,8 @@ def segment_breaks(
     assert slope_break is not None
     if not slope_break > 0:
         raise TerrainError(f"--slope-break {slope_break}: must be > 0 (percentage points)")
-    if min_length is None:
-        raise TerrainError("--slope-break needs --min-length L, the shortest segment")
+    if min_length is None or not min_length > 0:
+        raise TerrainError("--slope-break needs --min-length L > 0, the shortest segment")
     return breaks_by_slope(along, profile.h, profile.z, slope_break, min_length * scale)
 
 

@@ -25,8 +25,9 @@ FEET_UNITS = frozenset({"ft", "foot", "feet", "international foot", "us-ft", "ft
 #: The US survey foot, 1200/3937 m.
 US_SURVEY_FOOT = 1200.0 / 3937.0
 
-#: Points sampled per window read.
-CHUNK = 2048
+#: Points sampled per window read: at most about (CHUNK + 2)² cells are read at once
+#: (a chunk of a line densified at the cell size spans at most CHUNK cells).
+CHUNK = 512
 
 
 @contextmanager
@@ -36,8 +37,10 @@ def open_raster(path: Path) -> Iterator[Any]:
     import rasterio
     from rasterio.errors import RasterioError
 
-    if not path.is_file():
+    if not path.exists():
         raise TerrainError(f"{path}: file not found")
+    if not path.is_file():
+        raise TerrainError(f"{path}: is not a file")
     try:
         ds = rasterio.open(path)
     except (RasterioError, OSError) as exc:
@@ -113,7 +116,8 @@ def pixel_positions(ds: Any, x: ArrayLike, y: ArrayLike) -> tuple[FloatArray, Fl
 def sample(
     ds: Any, x: ArrayLike, y: ArrayLike, path: Path, along: ArrayLike | None = None
 ) -> FloatArray:
-    """Band 1 of ``ds`` sampled bilinearly at points in the raster's CRS.
+    """Band 1 of ``ds`` sampled bilinearly at points in the raster's CRS (with the band's
+    scale and offset applied, as GDAL defines them: value = stored · scale + offset).
 
     Raises :class:`TerrainError` naming ``path`` for the first point outside the raster
     and for the first point with nodata under it; ``along`` (m from the start of the line)
@@ -157,7 +161,9 @@ def _sample_chunk(
     except (RasterioError, OSError) as exc:
         raise TerrainError(f"{path}: cannot read the raster ({_first_line(exc)})") from None
     valid = ~np.ma.getmaskarray(block)
-    values, ok = bilinear(np.ma.getdata(block), valid, rows - r0, cols - c0)
+    scale, offset = (ds.scales or (1.0,))[0], (ds.offsets or (0.0,))[0]
+    stored = np.ma.getdata(block).astype(float) * scale + offset  # GDAL's scale and offset
+    values, ok = bilinear(stored, valid, rows - r0, cols - c0)
     if not ok.all():
         i = start + int(np.argmin(ok))
         raise TerrainError(f"{path}: nodata under the line {_at(where, x, y, i)}")
