@@ -153,7 +153,7 @@ def profile_command(
     output: OutputOption = None,
     catalog: CatalogOption = None,
 ) -> None:
-    """Segment tables ([[segment]]) of a trail from a GPX track (--gpx) or a line on a
+    """The segment tables of a trail from a GPX track (--gpx) or a line on a
     DEM (--dem --line), from the loading point to the landing; cut by --segment-length
     or by --slope-break with --min-length. With --into, the scenario with these segments.
     Every bad input: one line naming the file, exit 2."""
