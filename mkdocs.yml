@@ -21,6 +21,9 @@ nav:
   - Python API: api.md
   - Web app: web.md
   - Scenario file: scenario.md
+  - Uncertainty and sensitivity: uncertainty.md
+  - Trail profiles from maps: terrain.md
+  - Batch runs and Dask: batch.md
   - Model reference: model.md
   - Reading the results: results.md
   - Diagnostics: diagnostics.md
