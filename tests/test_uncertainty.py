@@ -356,6 +356,10 @@ def test_si_file_and_json_shape(tmp_path: Path) -> None:
     # speeds in km/h: the SI example's cap is 9.656 km/h (6 mph)
     assert seg["loaded"]["speed"]["p95"] <= 9.6561 + 1e-9
     json.dumps(d, allow_nan=False)
+    # the binned draws for a chart: every successful draw counted once
+    h = mc.histogram("turn_weight", bins=10)
+    assert sum(h["counts"]) == int(mc.outcome.ok.sum()) and h["shares"][-1] == 1.0
+    assert h["edges"][0] >= 3000 and h["edges"][-1] <= 4000 and h["p50"] == tw["p50"]
 
 
 # --------------------------------------------------------------------------- §3 sensitivity

@@ -281,6 +281,25 @@ class MonteCarloResult:
 
         return json.dumps(self.to_dict(), indent=indent, allow_nan=False)
 
+    def histogram(self, name: str, bins: int = 40) -> dict[str, Any]:
+        """A summary field over the successful draws, binned (for a chart): ``edges``
+        (bins + 1), ``counts``, the sorted values' cumulative ``shares`` at the right
+        edges, and ``p5``, ``p50``, ``p95``; empty lists when no draw succeeded."""
+        x = self.outcome.summary[name][self.outcome.ok]
+        x = x[np.isfinite(x)]
+        stats = self.summary.get(name)
+        if x.size == 0 or stats is None:
+            return {"edges": [], "counts": [], "shares": [], "p5": None, "p50": None, "p95": None}
+        counts, edges = np.histogram(x, bins=bins)
+        return {
+            "edges": edges.tolist(),
+            "counts": counts.tolist(),
+            "shares": (np.cumsum(counts) / x.size).tolist(),
+            "p5": stats.p5,
+            "p50": stats.p50,
+            "p95": stats.p95,
+        }
+
     def frame(self) -> pd.DataFrame:
         """One row per draw: the drawn inputs, ``ok``, ``error_code``, ``error_segment``
         and the summary fields (pandas)."""
