@@ -17,9 +17,22 @@ def serve_command(
     open_browser: Annotated[
         bool, typer.Option("--open", help="Open the page in a browser.")
     ] = False,
+    allow_host: Annotated[
+        list[str] | None,
+        typer.Option(
+            "--allow-host",
+            help="Another host name the server answers for (repeatable; the loopback "
+            "names and --host always).",
+        ),
+    ] = None,
     catalog: CatalogOption = None,
 ) -> None:
-    """Start the local web app (FastAPI under uvicorn) with the bundled example loaded."""
+    """Start the local web app (FastAPI under uvicorn) with the bundled example loaded.
+
+    The server answers only requests addressed to localhost, 127.0.0.1, [::1], the
+    --host given and each --allow-host; analyses run in worker processes.
+    """
+    import logging
     import threading
     import webbrowser
 
@@ -28,9 +41,16 @@ def serve_command(
     from .. import __version__
     from ..scenario import ScenarioError
     from ..web.app import create_app
+    from ..web.middleware import allowed_hosts
 
+    log = logging.getLogger("skidpc.web")
+    if not log.handlers:
+        handler = logging.StreamHandler()
+        handler.setFormatter(logging.Formatter("%(asctime)s %(levelname)s %(message)s"))
+        log.addHandler(handler)
+        log.setLevel(logging.WARNING)
     try:
-        application = create_app(catalog)
+        application = create_app(catalog, allowed_hosts(host, allow_host or ()))
     except ScenarioError as exc:
         raise fail_invalid(exc.report()) from None
     url = f"http://{'127.0.0.1' if host in ('0.0.0.0', '::') else host}:{port}/"

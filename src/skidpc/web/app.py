@@ -5,14 +5,19 @@ from the library (``skidpc.load``/``run``, :func:`skidpc.analysis.rut_curves`,
 :mod:`skidpc.compare`, :mod:`skidpc.report`, :mod:`skidpc.export`,
 :func:`skidpc.catalogue.catalogue_json`), and the page takes each field's unit from
 :data:`skidpc.scenario.FIELD_QUANTITIES` and :data:`skidpc.units.UNIT_LABELS`
-(``/api/fields``). :mod:`.render` picks out what the page shows; :mod:`.middleware` holds
-the body limit, the timing header and the problem documents.
+(``/api/fields``). :mod:`.render` picks out what the page shows and computes each
+analysis endpoint's answer; :mod:`.limits` runs it in a worker process after checking its
+cost; :mod:`.middleware` holds the request guard (host allow-list, same-origin writes,
+JSON content type, body limit, valid Unicode), the security and timing headers, the
+problem documents and the catch-all for unexpected errors.
 
 Every endpoint validates its body with the same scenario schema as the CLI; invalid input
 gives 422 with the same field paths and messages, as RFC 9457 problem details. Request
 bodies are limited in size, no file-system path is ever taken from a request (catalogue
 machines are looked up by name), and unexpected errors never reach the client as a trace.
 Every response carries a ``Server-Timing`` header (``app;dur=`` milliseconds in the app).
+No analysis runs on the event loop: the catalogue, schema and page answer at once while
+the workers compute.
 
 :func:`create_app` builds the app from route groups, each a function that registers its
 endpoints: errors, pages, runs, catalogue, conversion and files.
@@ -20,15 +25,13 @@ endpoints: errors, pages, runs, catalogue, conversion and files.
 
 from __future__ import annotations
 
-import json
-import tempfile
-import tomllib
-from collections.abc import Callable
+from collections.abc import AsyncIterator
+from contextlib import asynccontextmanager
 from importlib import resources
 from pathlib import Path
 from typing import Any, Literal
 
-import tomli_w
+import anyio
 from fastapi import FastAPI, Request
 from fastapi.exceptions import RequestValidationError
 from fastapi.responses import FileResponse, HTMLResponse, JSONResponse, Response
@@ -36,34 +39,28 @@ from pydantic import BaseModel, ConfigDict, Field
 from starlette.exceptions import HTTPException as StarletteHTTPException
 
 from .. import __version__
-from ..analysis import rut_curves
-from ..api import load, run
 from ..catalogue import Machine, catalogue_json, load_catalogue
-from ..compare import compare, with_machine
-from ..export import Trail, write_workbook
-from ..scenario import (
-    Scenario,
-    ScenarioError,
-    scenario_in_units,
-    scenario_json_schema,
-    vehicle_from_us,
-)
+from ..scenario import scenario_json_schema, vehicle_from_us
 from . import trust
+from .limits import Analyses, capped
 from .middleware import (
     MAX_BODY_BYTES,
     PROBLEM,
-    BodyLimit,
+    CatchAll,
+    RequestGuard,
     ScenarioProblemError,
+    SecurityHeaders,
     ServerTiming,
     problem,
 )
-from .render import field_units, max_load_json, report_json, rut_curve_json, with_max_load
+from .render import answer, field_units, init_worker, report_json, rut_curve_json
 
 __all__ = [
     "MAX_BODY_BYTES",
     "PROBLEM",
     "STATIC",
-    "BodyLimit",
+    "Analyses",
+    "RequestGuard",
     "ScenarioProblemError",
     "ServerTiming",
     "create_app",
@@ -82,8 +79,6 @@ ASSETS = {
 }
 
 Units = Literal["us", "si"]
-ScenarioOf = Callable[[Any], Scenario]
-Preset = Callable[[str], dict[str, Any] | None]
 
 
 class CompareRequest(BaseModel):
@@ -105,66 +100,72 @@ class ExportRequest(BaseModel):
     units: Units | None = None
 
 
-def create_app(catalog: list[Path] | None = None) -> FastAPI:
-    """The application; ``catalog`` adds user catalogue folders (chosen at start-up only)."""
+def create_app(
+    catalog: list[Path] | None = None,
+    hosts: frozenset[str] | None = None,
+    analyses: Analyses | None = None,
+) -> FastAPI:
+    """The application; ``catalog`` adds user catalogue folders (chosen at start-up only),
+    ``hosts`` are the host names it answers for (default: the loopback names, see
+    :func:`.middleware.allowed_hosts`), ``analyses`` the worker pool (default: a new one
+    of :data:`.limits.WORKERS` processes, started with the app or on first use)."""
+    # The catalogue is read once, at start-up (here and in each worker).
+    machines: dict[str, Machine] = load_catalogue(catalog)
+    pool = analyses or Analyses(init_worker, (catalog,))
+
+    @asynccontextmanager
+    async def lifespan(_: FastAPI) -> AsyncIterator[None]:
+        await anyio.to_thread.run_sync(pool.start)
+        yield
+        pool.close()
+
     app = FastAPI(
         title="skidpc",
         version=__version__,
         description="Mobility, production and rut depth of ground-based logging machines. "
         "Scenario and result JSON as in the scenario-format contract.",
+        lifespan=lifespan,
     )
-    app.add_middleware(BodyLimit)
-    app.add_middleware(ServerTiming)  # outermost: times the body limit too
-    # The catalogue is read once, at start-up.
-    machines: dict[str, Machine] = load_catalogue(catalog)
-
-    def preset(name: str) -> dict[str, Any] | None:
-        m = machines.get(name)
-        return dict(m.vehicle) if m else None
-
-    def scenario_of(raw: Any) -> Scenario:
-        try:
-            return load(raw, preset)
-        except ScenarioError as exc:
-            raise ScenarioProblemError(exc.problems) from None
+    app.state.analyses = pool
+    app.add_middleware(CatchAll)  # innermost: sees every error of the app
+    app.add_middleware(RequestGuard, hosts=hosts)
+    app.add_middleware(SecurityHeaders)
+    app.add_middleware(ServerTiming)  # outermost: times the guard too
 
     register_errors(app)
     register_pages(app)
-    register_runs(app, scenario_of)
+    register_runs(app, pool)
     register_catalogue(app, machines)
-    register_conversion(app, scenario_of, machines, preset)
-    register_files(app, scenario_of)
+    register_conversion(app, pool)
+    register_files(app, pool)
     trust.register(app, machines)  # /api/check, kind defaults, drafts, fair compare
     return app
 
 
 # ---------------------------------------------------------------------------- errors
 def register_errors(app: FastAPI) -> None:
-    """Every error as an RFC 9457 problem document, never a trace."""
+    """Every error as an RFC 9457 problem document, never a trace (an unexpected one is
+    :class:`.middleware.CatchAll`'s)."""
 
     @app.exception_handler(ScenarioProblemError)
-    async def _scenario_problem(_: Request, exc: ScenarioProblemError) -> JSONResponse:
-        return problem(exc.status, exc.title, "; ".join(exc.problems), exc.problems)
+    async def _scenario_problem(_: Request, exc: ScenarioProblemError) -> Response:
+        problems = capped(exc.problems)
+        headers = {"Retry-After": "5"} if exc.status == 503 else None
+        return problem(exc.status, exc.title, "; ".join(problems), problems, headers)
 
     @app.exception_handler(RequestValidationError)
-    async def _request_problem(_: Request, exc: RequestValidationError) -> JSONResponse:
-        errors = [
-            f"{'.'.join(str(p) for p in e['loc'] if p != 'body') or 'body'}: {e['msg']}"
-            for e in exc.errors()
-        ]
+    async def _request_problem(_: Request, exc: RequestValidationError) -> Response:
+        errors = capped(
+            [
+                f"{'.'.join(str(p) for p in e['loc'] if p != 'body') or 'body'}: {e['msg']}"
+                for e in exc.errors()
+            ]
+        )
         return problem(422, "Invalid request", "; ".join(errors), errors)
 
     @app.exception_handler(StarletteHTTPException)
-    async def _http_problem(_: Request, exc: StarletteHTTPException) -> JSONResponse:
-        return problem(exc.status_code, "Error", str(exc.detail))
-
-    @app.exception_handler(Exception)
-    async def _internal(_: Request, exc: Exception) -> JSONResponse:  # pragma: no cover
-        return problem(
-            500,
-            "Internal error",
-            "the analysis failed unexpectedly; please report the scenario that caused it",
-        )
+    async def _http_problem(_: Request, exc: StarletteHTTPException) -> Response:
+        return problem(exc.status_code, "Error", str(exc.detail)[:300])
 
 
 # ---------------------------------------------------------------------------- pages
@@ -188,44 +189,44 @@ def register_pages(app: FastAPI) -> None:
 
 
 # ---------------------------------------------------------------------------- runs
-def register_runs(app: FastAPI, scenario_of: ScenarioOf) -> None:
+def json_answer(data: bytes) -> Response:
+    return Response(data, media_type="application/json")
+
+
+def register_runs(app: FastAPI, pool: Analyses) -> None:
     """Running a scenario: result JSON, validation, rut curves, the page's report and the
-    maximum-load search."""
+    maximum-load search (each in a worker process, see :mod:`.limits`)."""
 
     @app.post("/api/run", summary="Run a scenario; the contract's result JSON")
-    async def api_run(scenario: dict[str, Any], units: Units | None = None) -> JSONResponse:
-        return JSONResponse(run(scenario_of(scenario), units).to_dict())
+    async def api_run(scenario: dict[str, Any], units: Units | None = None) -> Response:
+        return json_answer(await pool.call(answer, "run", scenario, units))
 
     @app.post("/api/validate", summary="Validate a scenario without running it")
-    async def api_validate(scenario: dict[str, Any]) -> dict[str, Any]:
-        sc = scenario_of(scenario)
-        return {"valid": True, "kind": sc.kind, "segments": len(sc.segment), "units": sc.units}
+    async def api_validate(scenario: dict[str, Any]) -> Response:
+        """``{"valid": true, "kind", "segments", "units"}``."""
+        return json_answer(await pool.call(answer, "validate", scenario))
 
     @app.post("/api/rut-curve", summary="Rut depth after each round trip, per segment")
-    async def api_rut_curve(scenario: dict[str, Any], units: Units | None = None) -> dict[str, Any]:
+    async def api_rut_curve(scenario: dict[str, Any], units: Units | None = None) -> Response:
         """The JSON of ``skidpc rut --format json``, with the run's result JSON under
         ``result`` (``segments`` null when the run stopped before the rut analysis)."""
-        sc = scenario_of(scenario)
-        if not sc.wants_rut:
-            raise ScenarioProblemError(["segment: rut depth needs max_rut_depth on every segment"])
-        result, curves, limits = rut_curves(sc, units)
-        return {**rut_curve_json(result, curves, limits), "result": result.to_dict()}
+        return json_answer(await pool.call(answer, "rut-curve", scenario, units))
 
     @app.post("/api/report", summary="A run as the page shows it (one evaluation)")
-    async def api_report(scenario: dict[str, Any], units: Units | None = None) -> JSONResponse:
+    async def api_report(scenario: dict[str, Any], units: Units | None = None) -> Response:
         """The result JSON with the results grid, production summary, braking rows, rut
         curves and trail profile rendered by the library (``skidpc.report``,
         ``skidpc.export``). The maximum-load search is not run here: see /api/maxload."""
-        return JSONResponse(report_json(scenario_of(scenario), units))
+        return json_answer(await pool.call(answer, "report", scenario, units))
 
     @app.post("/api/maxload", summary="The largest turn weight that passes (C-3)")
-    async def api_maxload(scenario: dict[str, Any], units: Units | None = None) -> JSONResponse:
+    async def api_maxload(scenario: dict[str, Any], units: Units | None = None) -> Response:
         """The ``max_load`` JSON of ``skidpc run`` (extensions.md C-3) for the scenario,
         in its units (or ``units``): the trail's maximum turn weight, the binding
         constraint and segment, the minimum turn weight, ``contiguous``, each segment's
         own maximum and the summary at the maximum. The scenario's ``[max_load]`` table
         gives the settings; without one, the defaults apply."""
-        return JSONResponse(max_load_json(scenario_of(with_max_load(scenario)), units))
+        return json_answer(await pool.call(answer, "maxload", scenario, units))
 
 
 # ---------------------------------------------------------------------------- catalogue
@@ -264,70 +265,40 @@ def register_catalogue(app: FastAPI, machines: dict[str, Machine]) -> None:
 
 
 # ---------------------------------------------------------------------------- conversion
-def register_conversion(
-    app: FastAPI, scenario_of: ScenarioOf, machines: dict[str, Machine], preset: Preset
-) -> None:
+def register_conversion(app: FastAPI, pool: Analyses) -> None:
     """Unit conversion and the comparison of catalogue machines on one trail."""
 
     @app.post("/api/convert", summary="The same scenario in other units")
-    async def api_convert(body: ConvertRequest) -> dict[str, Any]:
-        return scenario_in_units(scenario_of(body.scenario), body.units)
+    async def api_convert(body: ConvertRequest) -> Response:
+        return json_answer(await pool.call(answer, "convert", body.scenario, body.units))
 
     @app.post("/api/compare", summary="One trail with several catalogue machines")
-    async def api_compare(body: CompareRequest) -> dict[str, Any]:
-        unknown = [p for p in body.presets if p not in machines]
-        if unknown:
-            raise ScenarioProblemError(
-                [f"presets: no catalogue machine named {p!r}" for p in unknown]
-            )
-        scenario_of(body.scenario)  # the trail itself must be valid
-        try:
-            scenarios = [
-                (p, with_machine(body.scenario, p, preset, "scenario")) for p in body.presets
-            ]
-        except ScenarioError as exc:
-            raise ScenarioProblemError(exc.problems) from None
-        return compare(scenarios, body.units).to_dict()
+    async def api_compare(body: CompareRequest) -> Response:
+        args = (body.scenario, body.presets, body.units)
+        return json_answer(await pool.call(answer, "compare", *args))
 
 
 # ---------------------------------------------------------------------------- files
-def register_files(app: FastAPI, scenario_of: ScenarioOf) -> None:
+def register_files(app: FastAPI, pool: Analyses) -> None:
     """Excel export, TOML export and import."""
 
     @app.post("/api/export/xlsx", summary="The analysis as an Excel workbook")
     async def api_export_xlsx(body: ExportRequest) -> Response:
-        sc = scenario_of(body.scenario)
-        result, curves, limits = rut_curves(sc, body.units)
-        with tempfile.TemporaryDirectory() as tmp:
-            out = Path(tmp) / "skidpc.xlsx"
-            write_workbook([Trail(sc.title or "scenario", sc, result, curves, limits)], out)
-            data = out.read_bytes()
         return Response(
-            data,
+            await pool.call(answer, "xlsx", body.scenario, body.units),
             media_type="application/vnd.openxmlformats-officedocument.spreadsheetml.sheet",
             headers={"Content-Disposition": 'attachment; filename="skidpc.xlsx"'},
         )
 
     @app.post("/api/export/toml", summary="The scenario as a TOML file")
     async def api_export_toml(scenario: dict[str, Any]) -> Response:
-        sc = scenario_of(scenario)
-        text = tomli_w.dumps(sc.model_dump(exclude_none=True))
         return Response(
-            text,
+            await pool.call(answer, "toml", scenario),
             media_type="application/toml",
             headers={"Content-Disposition": 'attachment; filename="scenario.toml"'},
         )
 
     @app.post("/api/import/toml", summary="Parse an uploaded TOML (or JSON) scenario")
-    async def api_import(request: Request) -> dict[str, Any]:
-        raw = await request.body()
-        try:
-            text = raw.decode("utf-8")
-        except UnicodeDecodeError:
-            raise ScenarioProblemError(["the file is not UTF-8 text"]) from None
-        try:
-            data = json.loads(text) if text.lstrip().startswith("{") else tomllib.loads(text)
-        except (json.JSONDecodeError, tomllib.TOMLDecodeError) as exc:
-            raise ScenarioProblemError([f"neither TOML nor JSON: {exc}"]) from None
-        scenario_of(data)
-        return data
+    async def api_import(request: Request) -> Response:
+        """The scenario JSON of a TOML or JSON text (any content type)."""
+        return json_answer(await pool.call(answer, "import", await request.body()))

@@ -1,28 +1,82 @@
 """ASGI middleware and RFC 9457 problem documents of ``skidpc serve``.
 
-Request bodies are limited to :data:`MAX_BODY_BYTES` (413), every response carries a
-``Server-Timing`` header (``app;dur=`` milliseconds in the app), and every error is sent
-as a problem document, never as a trace.
+- :class:`RequestGuard`: only requests whose ``Host`` is an address the server answers
+  for (localhost, 127.0.0.1, [::1] and the ``--host`` given; else 421), no cross-origin
+  write (an ``Origin`` or ``Sec-Fetch-Site`` other than the server's own: 403), JSON
+  bodies declared as JSON on the JSON endpoints (``text/plain`` there: 415), bodies of at
+  most :data:`MAX_BODY_BYTES` (413) and no lone surrogate in a JSON text (422 naming the
+  path: such a text cannot be encoded in an answer);
+- :class:`SecurityHeaders`: ``Content-Security-Policy`` (assets from the server only, no
+  inline script), ``X-Content-Type-Options: nosniff``, ``Referrer-Policy: no-referrer``
+  and ``X-Frame-Options: DENY`` on every answer;
+- :class:`ServerTiming`: ``Server-Timing: app;dur=<ms>`` on every answer;
+- :class:`CatchAll`: an unexpected error becomes a 500 problem without trace, logged
+  once (with its trace) on the ``skidpc.web`` logger; every other error answer is logged
+  there once, one line at INFO.
 """
 
 from __future__ import annotations
 
+import json
+import logging
+import re
 import time
+from collections.abc import Iterable
 from typing import Any
+from urllib.parse import urlsplit
 
-from fastapi.responses import JSONResponse
+from starlette.responses import Response
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
 MAX_BODY_BYTES = 1_000_000
 PROBLEM = "application/problem+json"
+LOG = logging.getLogger("skidpc.web")
+
+#: Host names the server always answers for (the loopback interface).
+LOOPBACK_HOSTS = ("localhost", "127.0.0.1", "::1")
+#: POST endpoints whose body is text (a TOML or JSON file), not a JSON document.
+TEXT_ENDPOINTS = frozenset({"/api/import/toml", "/api/draft/open"})
+SAFE_METHODS = frozenset({"GET", "HEAD", "OPTIONS"})
+
+#: The page: its script, styles and data from the server only; Plotly sets inline style
+#: attributes on its SVG, hence 'unsafe-inline' for styles (never for scripts).
+PAGE_CSP = (
+    "default-src 'self'; script-src 'self'; style-src 'self' 'unsafe-inline'; "
+    "img-src 'self' data:; connect-src 'self'; object-src 'none'; base-uri 'none'; "
+    "form-action 'self'; frame-ancestors 'none'"
+)
+#: FastAPI's interactive documentation (/docs, /redoc) loads Swagger UI or ReDoc from
+#: their CDN and starts them with an inline script.
+DOCS_CSP = (
+    "default-src 'self'; script-src 'self' 'unsafe-inline' https://cdn.jsdelivr.net; "
+    "style-src 'self' 'unsafe-inline' https://cdn.jsdelivr.net https://fonts.googleapis.com; "
+    "font-src 'self' https://fonts.gstatic.com; img-src 'self' data: https://fastapi.tiangolo.com "
+    "https://cdn.redoc.ly; worker-src 'self' blob:; object-src 'none'; base-uri 'none'; "
+    "frame-ancestors 'none'"
+)
+DOCS_PATHS = ("/docs", "/redoc")
+
+_LONE_SURROGATE = re.compile(
+    rb"\\u[dD][89abAB][0-9a-fA-F]{2}(?!\\u[dD][c-fC-F][0-9a-fA-F]{2})"
+    rb"|(?<!\\u[dD][89abAB][0-9a-fA-F]{2})\\u[dD][c-fC-F][0-9a-fA-F]{2}"
+)
 
 
 class ScenarioProblemError(Exception):
     def __init__(self, problems: list[str], status: int = 422, title: str = "Invalid scenario"):
+        super().__init__(problems, status, title)
         self.problems, self.status, self.title = problems, status, title
 
 
-def problem(status: int, title: str, detail: str, errors: list[str] | None = None) -> JSONResponse:
+def problem(
+    status: int,
+    title: str,
+    detail: str,
+    errors: list[str] | None = None,
+    headers: dict[str, str] | None = None,
+) -> Response:
+    """An RFC 9457 problem document; ASCII JSON, so a lone surrogate echoed from a
+    request is escaped, never an encoding error."""
     body: dict[str, Any] = {
         "type": "about:blank",
         "title": title,
@@ -31,43 +85,83 @@ def problem(status: int, title: str, detail: str, errors: list[str] | None = Non
     }
     if errors is not None:
         body["errors"] = errors
-    return JSONResponse(body, status_code=status, media_type=PROBLEM)
+    content = json.dumps(body, separators=(",", ":")).encode("ascii")
+    return Response(content, status_code=status, media_type=PROBLEM, headers=headers)
 
 
-class BodyLimit:
-    """ASGI middleware refusing request bodies over :data:`MAX_BODY_BYTES` (413), whether
-    declared by Content-Length or streamed."""
+def _header(scope: Scope, name: bytes) -> str | None:
+    for key, value in scope.get("headers", []):
+        if key == name:
+            return str(value.decode("latin-1"))
+    return None
 
-    def __init__(self, app: ASGIApp) -> None:
+
+def host_name(netloc: str) -> str:
+    """The host of a ``Host`` header or an origin's netloc, without port or brackets."""
+    netloc = netloc.strip().lower()
+    if netloc.startswith("["):
+        return netloc[1 : netloc.find("]")] if "]" in netloc else netloc
+    return netloc.rsplit(":", 1)[0] if netloc.count(":") == 1 else netloc
+
+
+def allowed_hosts(host: str | None = None, extra: Iterable[str] = ()) -> frozenset[str]:
+    """The loopback names, the address the server binds (unless a wildcard) and
+    ``extra``."""
+    names = set(LOOPBACK_HOSTS) | {host_name(h) for h in extra}
+    if host and host not in ("0.0.0.0", "::", ""):
+        names.add(host_name(host if ":" not in host or host.startswith("[") else f"[{host}]"))
+    return frozenset(names)
+
+
+class RequestGuard:
+    """Host allow-list, same-origin writes, JSON content type, body limit, valid Unicode
+    (see the module's docstring)."""
+
+    def __init__(self, app: ASGIApp, hosts: frozenset[str] | None = None) -> None:
         self.app = app
+        self.hosts = hosts if hosts is not None else allowed_hosts()
+
+    def refusal(self, scope: Scope) -> Response | None:
+        """The problem answering the request's headers, or None when they pass."""
+        host = _header(scope, b"host") or ""
+        if host_name(host) not in self.hosts:
+            names = ", ".join(sorted(self.hosts))
+            return problem(421, "Unknown host", f"this server answers only for {names}")
+        if scope["method"] in SAFE_METHODS:
+            return None
+        origin = _header(scope, b"origin")
+        if origin is not None and (origin == "null" or urlsplit(origin).netloc.lower() != host):
+            return problem(403, "Cross-origin request refused", "writes only from this page")
+        if (_header(scope, b"sec-fetch-site") or "same-origin") not in ("same-origin", "none"):
+            return problem(403, "Cross-origin request refused", "writes only from this page")
+        if scope["path"] not in TEXT_ENDPOINTS:
+            media = (_header(scope, b"content-type") or "").split(";")[0].strip().lower()
+            if media != "application/json" and not media.endswith("+json"):
+                return problem(415, "Unsupported media type", "send application/json")
+        declared = _header(scope, b"content-length")
+        if declared is not None and (not declared.isdigit() or int(declared) > MAX_BODY_BYTES):
+            return _too_big()
+        return None
 
     async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
         if scope["type"] != "http":
             await self.app(scope, receive, send)
             return
-        too_big = problem(413, "Request body too large", f"the limit is {MAX_BODY_BYTES:,} bytes")
-        headers = dict(scope.get("headers", []))
-        declared = headers.get(b"content-length")
-        if declared is not None and (not declared.isdigit() or int(declared) > MAX_BODY_BYTES):
-            await too_big(scope, receive, send)
+        refused = self.refusal(scope)
+        if refused is not None:
+            await refused(scope, receive, send)
             return
-        # Read the whole body first (at most the limit), then replay it to the app.
-        chunks: list[bytes] = []
-        received = 0
-        more = True
-        while more:
-            message = await receive()
-            if message["type"] != "http.request":
-                await self.app(scope, receive, send)  # a disconnect: let the app see it
+        body, more = await _read_body(receive)
+        if body is None:  # over the limit, or a disconnect
+            await (_too_big() if more else self.app)(scope, receive, send)
+            return
+        if scope["path"] not in TEXT_ENDPOINTS and _LONE_SURROGATE.search(body):
+            paths = surrogate_paths(body)
+            if paths:
+                await problem(422, "Invalid text", "; ".join(paths[:50]), [*paths[:50]])(
+                    scope, receive, send
+                )
                 return
-            chunk = message.get("body", b"")
-            received += len(chunk)
-            if received > MAX_BODY_BYTES:
-                await too_big(scope, receive, send)
-                return
-            chunks.append(chunk)
-            more = message.get("more_body", False)
-        body = b"".join(chunks)
         replayed = False
 
         async def replay() -> Message:
@@ -78,6 +172,92 @@ class BodyLimit:
             return await receive()
 
         await self.app(scope, replay, send)
+
+
+def _too_big() -> Response:
+    return problem(413, "Request body too large", f"the limit is {MAX_BODY_BYTES:,} bytes")
+
+
+async def _read_body(receive: Receive) -> tuple[bytes | None, bool]:
+    """The whole body (at most the limit); (None, True) over it, (None, False) on a
+    disconnect."""
+    chunks: list[bytes] = []
+    received = 0
+    more = True
+    while more:
+        message = await receive()
+        if message["type"] != "http.request":
+            return None, False
+        chunk = message.get("body", b"")
+        received += len(chunk)
+        if received > MAX_BODY_BYTES:
+            return None, True
+        chunks.append(chunk)
+        more = message.get("more_body", False)
+    return b"".join(chunks), False
+
+
+def surrogate_paths(body: bytes) -> list[str]:
+    """``title: text with a lone surrogate (not valid Unicode)`` for each such string (or
+    key) of a JSON document, by path (segments counted from 1)."""
+    try:
+        data = json.loads(body)
+    except (ValueError, RecursionError):
+        return []  # not JSON: the endpoint refuses it
+    out: list[str] = []
+    stack: list[tuple[str, Any]] = [("", data)]
+    while stack:
+        path, value = stack.pop()
+        if isinstance(value, dict):
+            for key, item in value.items():
+                sub = f"{path}.{key}" if path else str(key)
+                if _has_surrogate(str(key)):
+                    out.append(f"{_safe(sub)}: a key with a lone surrogate (not valid Unicode)")
+                stack.append((sub, item))
+        elif isinstance(value, list):
+            stack.extend((f"{path}[{i + 1}]", item) for i, item in enumerate(value))
+        elif isinstance(value, str) and _has_surrogate(value):
+            out.append(f"{_safe(path) or 'body'}: text with a lone surrogate (not valid Unicode)")
+    return sorted(out)
+
+
+def _has_surrogate(text: str) -> bool:
+    try:
+        text.encode("utf-8")
+    except UnicodeEncodeError:
+        return True
+    return False
+
+
+def _safe(text: str) -> str:
+    return text.encode("utf-8", "replace").decode("utf-8")[:200]
+
+
+class SecurityHeaders:
+    """The security headers of every answer (see the module's docstring)."""
+
+    def __init__(self, app: ASGIApp) -> None:
+        self.app = app
+
+    async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
+        if scope["type"] != "http":
+            await self.app(scope, receive, send)
+            return
+        path = scope.get("path", "")
+        csp = DOCS_CSP if path.startswith(DOCS_PATHS) else PAGE_CSP
+        extra = [
+            (b"content-security-policy", csp.encode()),
+            (b"x-content-type-options", b"nosniff"),
+            (b"referrer-policy", b"no-referrer"),
+            (b"x-frame-options", b"DENY"),
+        ]
+
+        async def secured(message: Message) -> None:
+            if message["type"] == "http.response.start":
+                message = {**message, "headers": [*message.get("headers", []), *extra]}
+            await send(message)
+
+        await self.app(scope, receive, secured)
 
 
 class ServerTiming:
@@ -101,3 +281,37 @@ class ServerTiming:
             await send(message)
 
         await self.app(scope, receive, timed)
+
+
+class CatchAll:
+    """An unexpected error as a 500 problem without trace, logged once with its trace;
+    every other error answer logged once, one line (see the module's docstring)."""
+
+    def __init__(self, app: ASGIApp) -> None:
+        self.app = app
+
+    async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
+        if scope["type"] != "http":
+            await self.app(scope, receive, send)
+            return
+        started = False
+        where = f"{scope.get('method')} {scope.get('path')}"
+
+        async def watched(message: Message) -> None:
+            nonlocal started
+            if message["type"] == "http.response.start":
+                started = True
+                if message["status"] >= 400:
+                    LOG.info("%s answered %s", where, message["status"])
+            await send(message)
+
+        try:
+            await self.app(scope, receive, watched)
+        except Exception:
+            LOG.exception("%s failed unexpectedly", where)
+            if not started:
+                await problem(
+                    500,
+                    "Internal error",
+                    "the analysis failed unexpectedly; please report the scenario that caused it",
+                )(scope, receive, send)

@@ -1,6 +1,8 @@
 """What the page shows, rendered from the library: the unit table, the report of a run
 (result JSON, grid and summary rows, rut curves, trail profile), the braking rows of the
-results grid and the maximum-load search.
+results grid and the maximum-load search; and :func:`answer`, each analysis endpoint's
+answer as bytes, computed in a worker process of :class:`skidpc.web.limits.Analyses`
+(validation, the cost budget, the analysis and the JSON encoding all happen there).
 
 No physics and no arithmetic on results here: every number comes from :func:`skidpc.run`,
 :func:`skidpc.analysis.rut_curves`, :mod:`skidpc.report` and :mod:`skidpc.trail`; this
@@ -9,16 +11,29 @@ module only picks the values out and labels them with :data:`skidpc.units.UNIT_L
 
 from __future__ import annotations
 
+import json
+import tempfile
+import tomllib
+from collections.abc import Callable
+from pathlib import Path
 from typing import Any, Literal
 
+import tomli_w
+
 from ..analysis import rut_curves
-from ..api import run
-from ..export import rut_curve_data
+from ..api import load, run
+from ..catalogue import load_catalogue
+from ..compare import compare, with_machine
+from ..export import Trail, rut_curve_data, write_workbook
 from ..report import grid_rows, summary_rows
 from ..results import BrakedWheeledDirection, RunResult
-from ..scenario import FIELD_QUANTITIES, Scenario, scenario_in_units
+from ..scenario import FIELD_QUANTITIES, Scenario, ScenarioError, scenario_in_units
 from ..trail import profile
 from ..units import UNIT_LABELS, label
+from .limits import capped, check_budget, check_raw_size
+from .middleware import ScenarioProblemError
+
+Units = Literal["us", "si"] | None
 
 #: The braking rows of the results grid (extensions.md C-2): (field of a braked wheeled
 #: direction, quantity, unit kind or None for text, decimals).
@@ -131,3 +146,129 @@ def with_max_load(raw: dict[str, Any]) -> dict[str, Any]:
     if raw.get("max_load") is not None:
         return raw
     return {**raw, "max_load": {}}
+
+
+# ---------------------------------------------------------------------------- answers
+#: The worker's catalogue: machine name -> its ``[vehicle]`` table (:func:`init_worker`).
+_PRESETS: dict[str, dict[str, Any]] = {}
+
+
+def init_worker(catalog: list[Path] | None) -> None:
+    """A worker process's start: read the catalogue (built-in and ``catalog`` folders)."""
+    _PRESETS.clear()
+    _PRESETS.update({name: dict(m.vehicle) for name, m in load_catalogue(catalog).items()})
+
+
+def _preset(name: str) -> dict[str, Any] | None:
+    return _PRESETS.get(name)
+
+
+def scenario_of(raw: Any) -> Scenario:
+    """The validated scenario of a request's data; a refusal as a 413 or 422 problem
+    (at most :data:`skidpc.web.limits.MAX_PROBLEMS` lines)."""
+    check_raw_size(raw)
+    try:
+        return load(raw, _preset)
+    except ScenarioError as exc:
+        raise ScenarioProblemError(capped(exc.problems)) from None
+
+
+def to_json(data: Any) -> bytes:
+    """JSON bytes as FastAPI's ``JSONResponse`` encodes them."""
+    return json.dumps(data, ensure_ascii=False, allow_nan=False, separators=(",", ":")).encode()
+
+
+def _run(raw: Any, units: Units) -> bytes:
+    sc = scenario_of(raw)
+    check_budget([sc])
+    return to_json(run(sc, units).to_dict())
+
+
+def _validate(raw: Any) -> bytes:
+    sc = scenario_of(raw)
+    return to_json({"valid": True, "kind": sc.kind, "segments": len(sc.segment), "units": sc.units})
+
+
+def _rut_curve(raw: Any, units: Units) -> bytes:
+    sc = scenario_of(raw)
+    if not sc.wants_rut:
+        raise ScenarioProblemError(["segment: rut depth needs max_rut_depth on every segment"])
+    check_budget([sc], rut_output=True)
+    result, curves, limits = rut_curves(sc, units)
+    return to_json({**rut_curve_json(result, curves, limits), "result": result.to_dict()})
+
+
+def _report(raw: Any, units: Units) -> bytes:
+    sc = scenario_of(raw)
+    check_budget([sc], rut_output=True)
+    return to_json(report_json(sc, units))
+
+
+def _maxload(raw: Any, units: Units) -> bytes:
+    sc = scenario_of(with_max_load(raw))
+    check_budget([sc], search=True)
+    return to_json(max_load_json(sc, units))
+
+
+def _convert(raw: Any, units: Literal["us", "si"]) -> bytes:
+    return to_json(scenario_in_units(scenario_of(raw), units))
+
+
+def _compare(raw: Any, presets: list[str], units: Units) -> bytes:
+    unknown = [p for p in presets if p not in _PRESETS]
+    if unknown:
+        raise ScenarioProblemError([f"presets: no catalogue machine named {p!r}" for p in unknown])
+    scenario_of(raw)  # the trail itself must be valid
+    try:
+        scenarios = [(p, with_machine(raw, p, _preset, "scenario")) for p in presets]
+    except ScenarioError as exc:
+        raise ScenarioProblemError(capped(exc.problems)) from None
+    check_budget([sc for _, sc in scenarios])
+    return to_json(compare(scenarios, units).to_dict())
+
+
+def _xlsx(raw: Any, units: Units) -> bytes:
+    sc = scenario_of(raw)
+    check_budget([sc], workbook=True)
+    result, curves, limits = rut_curves(sc, units)
+    with tempfile.TemporaryDirectory() as tmp:
+        out = Path(tmp) / "skidpc.xlsx"
+        write_workbook([Trail(sc.title or "scenario", sc, result, curves, limits)], out)
+        return out.read_bytes()
+
+
+def _toml(raw: Any) -> bytes:
+    return tomli_w.dumps(scenario_of(raw).model_dump(exclude_none=True)).encode()
+
+
+def _import(body: bytes) -> bytes:
+    try:
+        text = body.decode("utf-8")
+    except UnicodeDecodeError:
+        raise ScenarioProblemError(["the file is not UTF-8 text"]) from None
+    try:
+        data = json.loads(text) if text.lstrip().startswith("{") else tomllib.loads(text)
+    except (json.JSONDecodeError, tomllib.TOMLDecodeError, RecursionError) as exc:
+        raise ScenarioProblemError([f"neither TOML nor JSON: {str(exc)[:200]}"]) from None
+    scenario_of(data)
+    return to_json(data)
+
+
+ANSWERS: dict[str, Callable[..., bytes]] = {
+    "run": _run,
+    "validate": _validate,
+    "rut-curve": _rut_curve,
+    "report": _report,
+    "maxload": _maxload,
+    "convert": _convert,
+    "compare": _compare,
+    "xlsx": _xlsx,
+    "toml": _toml,
+    "import": _import,
+}
+
+
+def answer(endpoint: str, *args: Any) -> bytes:
+    """The answer of an analysis endpoint (a key of :data:`ANSWERS`) as bytes; raises
+    :class:`ScenarioProblemError` for a refusal. Runs in a worker process."""
+    return ANSWERS[endpoint](*args)

@@ -1,0 +1,262 @@
+"""What one request of ``skidpc serve`` may cost, and the worker processes that pay for it.
+
+Every analysis runs in a small pool of worker processes (:class:`Analyses`), never on the
+event loop: the catalogue, the schema and the page keep answering while a trail of
+10,000 segments is computed. Threads would not do: encoding the result JSON of a
+10,000-segment run (``json.dumps``, 0.25 s) and building it (pydantic, 0.37 s) hold the
+GIL for their whole length, and a worker process can be stopped when it runs past
+:data:`ANALYSIS_SECONDS`, a thread cannot.
+
+Before computing, a request's cost is checked against the budgets below
+(:func:`check_budget`, 413 with the limit in the message); a refusal lists at most
+:data:`MAX_PROBLEMS` problems (:func:`capped`).
+"""
+
+from __future__ import annotations
+
+import asyncio
+import atexit
+import concurrent.futures
+import multiprocessing
+import os
+import threading
+from collections.abc import Callable, Sequence
+from concurrent.futures.process import BrokenProcessPool
+from pathlib import Path
+from typing import Any, TypeVar
+
+from .middleware import ScenarioProblemError
+
+T = TypeVar("T")
+
+#: Segments of one scenario (the schema's ``segment`` max_length; a longer list is
+#: refused before validation).
+MAX_SEGMENTS = 10_000
+#: Segment runs of one request: segments x machines (compare) x draws (Monte Carlo,
+#: batch rows). A run of 10,000 segments takes about 0.5 s; a comparison of 8 machines
+#: on 2,500 segments about 4 s.
+MAX_SEGMENT_RUNS = 20_000
+#: Load points x segments of the maximum-load search (extensions.md C-3: a grid every
+#: 100 lb up to 3 x the machine's weight, then bisection), for /api/maxload and any run
+#: of a scenario with a ``[max_load]`` table: 300,000 points take 1.5 s (wheeled) to 4 s
+#: (tracked) and about 250 MB.
+MAX_SEARCH_POINTS = 300_000
+#: Rut depths in one answer: segments x 500 round trips (/api/rut-curve, /api/report
+#: with rut limits): 2,000 segments give 22 MB of JSON.
+MAX_RUT_VALUES = 1_000_000
+#: Cells of one Excel workbook (/api/export/xlsx): about 60 per segment, plus 500 per
+#: segment with rut limits; the workbook writer takes about 70 us and 1.6 kB a cell.
+MAX_WORKBOOK_CELLS = 150_000
+#: Seconds an analysis may take, waiting for a worker included; then the request is
+#: answered 504 and the worker is stopped.
+ANALYSIS_SECONDS = 30.0
+#: Worker processes (each computes one request at a time).
+WORKERS = 2
+#: Requests waiting for a worker beyond which a new one is answered 503.
+MAX_QUEUED = 16
+#: Problems listed in one refusal; the rest are counted ("... and N more").
+MAX_PROBLEMS = 50
+#: Characters of one problem line in a refusal.
+MAX_PROBLEM_CHARS = 300
+
+ROUND_TRIPS = 500  # skidpc.models.rut.MAX_ROUND_TRIPS (not imported: this module is light)
+SEARCH_STEP_LB = 100.0  # skidpc.analysis.maxload.GRID_STEP
+SEARCH_CAP = 3.0  # skidpc.analysis.maxload.CAP_FACTOR
+SEARCH_BISECTION = 10  # evaluations per segment after the grid
+WORKBOOK_CELLS_PER_SEGMENT = 60
+
+
+def too_large(problems: list[str]) -> ScenarioProblemError:
+    return ScenarioProblemError(problems, 413, "Request too large")
+
+
+def capped(problems: Sequence[str]) -> list[str]:
+    """At most :data:`MAX_PROBLEMS` lines of at most :data:`MAX_PROBLEM_CHARS`, and a last
+    line counting the others."""
+    out = [p if len(p) <= MAX_PROBLEM_CHARS else p[: MAX_PROBLEM_CHARS - 1] + "…" for p in problems]
+    if len(out) > MAX_PROBLEMS:
+        out = [*out[:MAX_PROBLEMS], f"… and {len(out) - MAX_PROBLEMS:,} more problems"]
+    return out
+
+
+def check_raw_size(raw: Any, path: str = "segment") -> None:
+    """Refuse a scenario's data with more than :data:`MAX_SEGMENTS` segments before it is
+    validated (validating 100,000 bad segments is itself the cost to avoid)."""
+    segments = raw.get("segment") if isinstance(raw, dict) else None
+    if isinstance(segments, list) and len(segments) > MAX_SEGMENTS:
+        raise too_large(
+            [
+                f"{path}: {len(segments):,} segments; a scenario has at most "
+                f"{MAX_SEGMENTS:,} segments"
+            ]
+        )
+
+
+def search_points(sc: Any) -> int:
+    """Load points x segments the maximum-load search of scenario ``sc`` evaluates."""
+    weight = float(sc.to_us().vehicle.weight)
+    grid = int(SEARCH_CAP * weight // SEARCH_STEP_LB) + 1
+    return len(sc.segment) * (grid + SEARCH_BISECTION)
+
+
+def check_budget(
+    scenarios: Sequence[Any],
+    *,
+    draws: int = 1,
+    rut_output: bool = False,
+    workbook: bool = False,
+    search: bool | None = None,
+) -> None:
+    """Refuse (413, the limit in the message) a request whose analysis of ``scenarios``
+    (validated :class:`skidpc.scenario.Scenario`; several for a comparison), repeated
+    ``draws`` times, is over a budget. ``rut_output``: the answer carries the rut curves;
+    ``workbook``: it is an Excel workbook; ``search``: the maximum-load search runs
+    (None: when the scenario has a ``[max_load]`` table)."""
+    n = len(scenarios)
+    segments = sum(len(sc.segment) for sc in scenarios)
+    runs = segments * draws
+    what = f"{n} machines x " if n > 1 else ""
+    what += f"{draws:,} draws x " if draws > 1 else ""
+    problems = []
+    if runs > MAX_SEGMENT_RUNS:
+        problems.append(
+            f"{what}{segments // n:,} segments = {runs:,} segment runs; a request may "
+            f"ask for at most {MAX_SEGMENT_RUNS:,}"
+        )
+    searching = [sc for sc in scenarios if (sc.wants_max_load if search is None else search)]
+    points = draws * sum(search_points(sc) for sc in searching)
+    if points > MAX_SEARCH_POINTS:
+        problems.append(
+            f"max_load: the maximum-load search would evaluate {points:,} load points x "
+            f"segments (every 100 lb up to 3 x the machine's weight, on each segment); "
+            f"the limit is {MAX_SEARCH_POINTS:,}: shorten the trail"
+        )
+    ruts = sum(len(sc.segment) * ROUND_TRIPS for sc in scenarios if sc.wants_rut)
+    if rut_output and ruts > MAX_RUT_VALUES:
+        problems.append(
+            f"segment: rut curves of {segments:,} segments x {ROUND_TRIPS} round trips = "
+            f"{ruts:,} values; an answer carries at most {MAX_RUT_VALUES:,} "
+            f"({MAX_RUT_VALUES // ROUND_TRIPS:,} segments with rut limits)"
+        )
+    cells = segments * WORKBOOK_CELLS_PER_SEGMENT + ruts
+    if workbook and cells > MAX_WORKBOOK_CELLS:
+        problems.append(
+            f"segment: a workbook of {segments:,} segments has about {cells:,} cells; "
+            f"the limit is {MAX_WORKBOOK_CELLS:,} "
+            f"({MAX_WORKBOOK_CELLS // (WORKBOOK_CELLS_PER_SEGMENT + ROUND_TRIPS):,} "
+            f"segments with rut limits, "
+            f"{MAX_WORKBOOK_CELLS // WORKBOOK_CELLS_PER_SEGMENT:,} without)"
+        )
+    if problems:
+        raise too_large(problems)
+
+
+# ---------------------------------------------------------------------------- workers
+def _start_worker(init: Callable[..., None] | None, args: tuple[Any, ...]) -> None:
+    """A worker process's start: one BLAS thread (the workers are the parallelism)."""
+    for name in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+        os.environ[name] = "1"
+    if init is not None:
+        init(*args)
+
+
+def _ping() -> int:
+    return os.getpid()
+
+
+class Analyses:
+    """A pool of :data:`WORKERS` worker processes, started on first use.
+
+    :meth:`call` runs a module-level function there, answers 503 when
+    :data:`MAX_QUEUED` requests already wait, and 504 after :data:`ANALYSIS_SECONDS`;
+    a worker past the time limit is stopped (the pool is started afresh).
+    """
+
+    def __init__(
+        self,
+        init: Callable[..., None] | None = None,
+        initargs: tuple[Any, ...] = (),
+        workers: int = WORKERS,
+        seconds: float = ANALYSIS_SECONDS,
+    ) -> None:
+        self.init, self.initargs = init, initargs
+        self.workers, self.seconds = workers, seconds
+        self._pool: concurrent.futures.ProcessPoolExecutor | None = None
+        self._lock = threading.Lock()
+        self.pending = 0
+        atexit.register(self.close)
+
+    def pool(self) -> concurrent.futures.ProcessPoolExecutor:
+        with self._lock:
+            if self._pool is None:
+                self._pool = concurrent.futures.ProcessPoolExecutor(
+                    self.workers,
+                    mp_context=multiprocessing.get_context("spawn"),
+                    initializer=_start_worker,
+                    initargs=(self.init, self.initargs),
+                )
+            return self._pool
+
+    def start(self) -> None:
+        """Start the workers now (their imports take a second) rather than on first use."""
+        pool = self.pool()
+        for f in [pool.submit(_ping) for _ in range(self.workers)]:
+            f.result(timeout=60)
+
+    def pids(self) -> list[int]:
+        """Process ids of the running workers (for memory accounting)."""
+        pool = self._pool
+        procs = getattr(pool, "_processes", None) or {}
+        return [int(pid) for pid in procs]
+
+    def close(self) -> None:
+        with self._lock:
+            pool, self._pool = self._pool, None
+        if pool is not None:
+            pool.shutdown(wait=False, cancel_futures=True)
+
+    def _kill(self, pool: concurrent.futures.ProcessPoolExecutor) -> None:
+        """Stop every worker of ``pool`` (one ran past the time limit) and forget it."""
+        with self._lock:
+            if self._pool is pool:
+                self._pool = None
+        for proc in list((getattr(pool, "_processes", None) or {}).values()):
+            proc.kill()
+        pool.shutdown(wait=False, cancel_futures=True)
+
+    async def call(self, fn: Callable[..., T], *args: Any) -> T:
+        """``fn(*args)`` in a worker process; its exceptions are raised here."""
+        if self.pending >= MAX_QUEUED + self.workers:
+            raise ScenarioProblemError(
+                [f"{self.pending} analyses are running or waiting; retry in a moment"],
+                503,
+                "Server busy",
+            )
+        self.pending += 1
+        pool = self.pool()
+        try:
+            future = pool.submit(fn, *args)
+            return await asyncio.wait_for(asyncio.wrap_future(future), self.seconds)
+        except TimeoutError:
+            self._kill(pool)
+            raise ScenarioProblemError(
+                [
+                    f"the analysis took longer than {self.seconds:g} s and was stopped; "
+                    "shorten the trail or use the command line"
+                ],
+                504,
+                "Analysis took too long",
+            ) from None
+        except BrokenProcessPool:
+            raise ScenarioProblemError(
+                ["the analysis was interrupted (a worker was stopped); retry"],
+                503,
+                "Analysis interrupted",
+            ) from None
+        finally:
+            self.pending -= 1
+
+
+def worker_catalog(catalog: list[Path] | None) -> tuple[Any, ...]:
+    """The initializer arguments of a worker: the user catalogue folders."""
+    return (catalog,)
