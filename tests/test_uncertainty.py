@@ -420,6 +420,8 @@ def test_sensitivity_of_failure_and_refusals() -> None:
     )
     with pytest.raises(skidpc.ScenarioError, match="undefined where the run fails"):
         sensitivity(unc, "sobol", "cost_per_mbf", samples=64)
+    with pytest.raises(skidpc.ScenarioError, match="this scenario does not give it"):
+        sensitivity(unc, "sobol", "production_m3_per_hour", samples=64)  # no weight_per_m3
     with pytest.raises(skidpc.ScenarioError, match="unknown quantity"):
         sensitivity(unc, "sobol", "speed")
     with pytest.raises(skidpc.ScenarioError, match="no field is a distribution"):

@@ -282,8 +282,9 @@ def _field_range(path: str, raw: Mapping[str, Any]) -> tuple[float, float, bool]
         upper = float(spec.le)
     if spec.lt is not None:
         upper = math.nextafter(float(spec.lt), -math.inf)
-    if spec.type == "int":
-        lower, upper = math.ceil(lower), math.floor(upper) if math.isfinite(upper) else upper
+    if spec.type == "int":  # whole numbers: the bounds rounded inwards
+        lower = math.ceil(lower) if math.isfinite(lower) else lower
+        upper = math.floor(upper) if math.isfinite(upper) else upper
     return lower, upper, spec.type == "int"
 
 

@@ -142,6 +142,10 @@ def _rows(names: list[str], key: str, indices: dict[str, Any]) -> list[Sensitivi
 def _salib_y(o: Outcome, output: str) -> npt.NDArray[np.float64]:
     y = _quantity(o, output)
     bad = ~np.isfinite(y)
+    if o.ok.any() and bad[o.ok].all():
+        raise ScenarioError(
+            "sensitivity", [f"output {output}: this scenario does not give it (none of its runs)"]
+        )
     if bad.any():
         raise ScenarioError(
             "sensitivity",
