@@ -244,7 +244,7 @@ def test_cli_profile_in_us_units(dem: Path, diagonal: Path, tmp_path: Path) -> N
     )
     assert r.exit_code == 0, r.output
     text = out.read_text()
-    assert text.startswith("# skidpc profile: ")
+    assert text.startswith("# skidpc profile: ") and "\n[[segment]]\ndistance = 500.0\n" in text
     segments = toml_segments(text)
     # 1137.4 m = 3731.5 ft: 500, 500, ..., 231.5 ft (7 × 500 + 231.5; 231.5 > 50, kept)
     total_ft = math.hypot(800 * math.sqrt(2) / k_mid(), 112) / 0.3048

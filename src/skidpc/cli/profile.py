@@ -80,9 +80,19 @@ def _write(data: dict[str, Any], header: str, output: Path | None) -> None:
 
         emit(json.dumps(data, indent=2) + "\n", output)
         return
+    emit(header + to_toml(data), output)
+
+
+def to_toml(data: dict[str, Any]) -> str:
+    """TOML with the segments as ``[[segment]]`` tables, last, one key a line (tomli_w
+    writes short tables inline, as ``segment = [{ ... }]``)."""
     import tomli_w
 
-    emit(header + tomli_w.dumps(data), output)
+    rest = {k: v for k, v in data.items() if k != "segment"}
+    blocks = [tomli_w.dumps(rest)] if rest else []
+    for table in data.get("segment", []):
+        blocks.append("[[segment]]\n" + "".join(tomli_w.dumps({k: v}) for k, v in table.items()))
+    return "\n".join(blocks)
 
 
 GpxOption = Annotated[
@@ -196,5 +206,5 @@ def _header(source: str, reverse: bool, tables: list[dict[str, Any]], system: st
     unit = "m" if system == "si" else "ft"
     return (
         f"# skidpc profile: {source}{' (reversed)' if reverse else ''}, "
-        f"{len(tables)} segments, {total:.2f} {unit} along the ground, units = {system!r}\n"
+        f'{len(tables)} segments, {total:.2f} {unit} along the ground, units = "{system}"\n'
     )

@@ -120,7 +120,7 @@ def build_profile(
         raise TerrainError("give the trail as --gpx TRACK.gpx or as --dem DEM.tif --line LINE")
     path = gpx if gpx is not None else line
     assert path is not None
-    trail = read_line(path)
+    trail = read_line(path, gpx=gpx is not None)
     if reverse:
         trail = reversed_line(trail)
     if dem is not None:

@@ -45,10 +45,11 @@ def read_text(path: Path) -> str:
         raise TerrainError(f"{path}: cannot be read as UTF-8 text ({exc})") from None
 
 
-def read_line(path: Path) -> Line:
-    """A GPX (``.gpx``) or GeoJSON (any other name) file as a :class:`Line`."""
+def read_line(path: Path, gpx: bool = False) -> Line:
+    """A GPX (``gpx`` true, or a ``.gpx`` name) or GeoJSON (any other name) file as a
+    :class:`Line`."""
     text = read_text(path)
-    if path.suffix.lower() == ".gpx":
+    if gpx or path.suffix.lower() == ".gpx":
         return parse_gpx(text, str(path))
     return parse_geojson(text, str(path))
 
