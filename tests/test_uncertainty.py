@@ -362,6 +362,57 @@ def test_si_file_and_json_shape(tmp_path: Path) -> None:
     assert h["edges"][0] >= 3000 and h["edges"][-1] <= 4000 and h["p50"] == tw["p50"]
 
 
+def _with_distributions(name: str) -> dict[str, Any]:
+    """An example with a triangular turn weight and normal cone indices (and, for the
+    forwarder, Part C fields: bogie tracks, brakes, braking, Brixius, [max_load])."""
+    data = example(name)
+    w = data["operation"]["turn_weight"]
+    data["operation"]["turn_weight"] = {
+        "dist": "triangular",
+        "low": 0.5 * w,
+        "mode": w,
+        "high": 1.6 * w,
+    }
+    for seg in data["segment"]:
+        ci = seg["cone_index"]
+        seg["cone_index"] = {"dist": "normal", "mean": ci, "sd": 0.4 * ci}
+    if name == "forwarder.toml":
+        data["vehicle"]["bogie_tracks"] = {
+            "width": {"dist": "uniform", "low": 24, "high": 32},
+            "contact_length": 60,
+        }
+        data["vehicle"]["brakes"] = {
+            "adhesion": {"dist": "triangular", "low": 0.3, "mode": 0.5, "high": 0.7}
+        }
+        data["operation"]["stopping_distance"] = {"dist": "normal", "mean": 40, "sd": 8}
+        data["vehicle"]["tires"]["deflection_ratio"] = {"dist": "uniform", "low": 0.1, "high": 0.6}
+        data["model"] = {"traction": "brixius"}
+        data["max_load"] = {"max_slip": {"dist": "uniform", "low": 0.1, "high": 0.4}}
+    return data
+
+
+@pytest.mark.parametrize("name", sorted(p.name for p in EXAMPLES.glob("*.toml")))
+def test_every_draw_equals_a_single_run_of_it(name: str) -> None:
+    unc = skidpc.load_uncertain(_with_distributions(name))
+    mc = monte_carlo(unc, 400, seed=9, chunk=150)
+    o = mc.outcome
+    assert 0 < mc.failure_probability < 1 or name == "tracked_skidder.toml"
+    for i in range(0, 400, 10):  # 40 draws, one at a time through skidpc.run
+        result = skidpc.run(unc.scenario.replace({p: float(a[i]) for p, a in mc.samples.items()}))
+        assert result.ok == o.ok[i]
+        error = result.error
+        assert o.error_code[i] == (None if result.ok else error.code if error else None)
+        if result.summary is not None and result.ok:
+            assert o.summary["production_mbf_per_hour"][i] == pytest.approx(
+                result.summary.production_mbf_per_hour, rel=1e-12
+            )
+            seg = result.segments[-1]
+            assert o.loaded["speed"][i, -1] == pytest.approx(seg.loaded.speed, rel=1e-12)
+            assert o.unloaded["slip"][i, -1] == pytest.approx(seg.unloaded.slip, rel=1e-12)
+            if result.rut is not None:
+                assert o.rut_passes is not None and o.rut_passes[i, 0] == result.rut[0].passes
+
+
 # --------------------------------------------------------------------------- §3 sensitivity
 def _forwarder_two_inputs() -> UncertainScenario:
     data = constant_speed_forwarder()
