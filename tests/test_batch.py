@@ -20,6 +20,8 @@ from skidpc.api import SUMMARY_FIELDS, max_load
 from skidpc.batch import TableError, run_batch
 from skidpc.cli import app
 from skidpc.scenario import read_raw
+from skidpc.scenario.distributions import Distributions
+from skidpc.uncertainty import UncertainScenario, load_uncertain, monte_carlo
 
 from .conftest import EXAMPLES
 
@@ -223,6 +225,68 @@ def test_interrupted_run_leaves_no_output(tmp_path: Path, monkeypatch: pytest.Mo
     )
 
 
+def uncertain_file(folder: Path) -> Path:
+    """The cable skidder with its cone indexes and turn weight as distributions."""
+    import tomli_w
+
+    raw = read_raw(EXAMPLES / "cable_skidder.toml")
+    for seg in raw["segment"]:
+        seg["cone_index"] = {"dist": "normal", "mean": seg["cone_index"], "sd": 30}
+    raw["operation"]["turn_weight"] = {"dist": "triangular", "low": 6e3, "mode": 8e3, "high": 11e3}
+    path = folder / "uncertain.toml"
+    path.write_text(tomli_w.dumps(raw))
+    return path
+
+
+def assert_mc_row(got: pd.Series, unc: UncertainScenario, draws: int, seed: int) -> None:
+    want = monte_carlo(unc, draws, seed)
+    assert got["mc.failure_probability"] == want.failure_probability
+    for name, stats in want.summary.items():
+        assert stats is not None
+        for s in ("mean", "sd", "p5", "p50", "p95"):
+            assert got[f"mc.{name}.{s}"] == pytest.approx(getattr(stats, s), rel=1e-12), name
+
+
+def test_mc_rows_equal_monte_carlo_of_the_row(tmp_path: Path) -> None:
+    path = uncertain_file(tmp_path)
+    (tmp_path / "plain.toml").write_text((EXAMPLES / "cable_skidder.toml").read_text())
+    t = pd.DataFrame(
+        {
+            "scenario": ["uncertain.toml"] * 3 + ["plain.toml"],
+            "operation.turn_weight": [math.nan, 12000, 7000, 7000],
+            "segment[2].cone_index": [math.nan, math.nan, -1, math.nan],
+        }
+    )
+    out = run_batch(t, root=tmp_path, mc=300, seed=7)
+    unc = load_uncertain(path)
+    assert_mc_row(out.iloc[0], unc, 300, 7)  # no cell: the file's own Monte Carlo
+    fixed = {p: d for p, d in unc.distributions.items() if p != "operation.turn_weight"}
+    row2 = UncertainScenario(
+        unc.scenario.replace({"operation.turn_weight": 12000}), Distributions(fixed)
+    )
+    assert_mc_row(out.iloc[1], row2, 300, 7)  # the row's cell fixes that field
+    assert math.isnan(out["mc.failure_probability"][2])  # refused
+    plain = out.iloc[3]  # no distribution: deterministic
+    assert plain["mc.failure_probability"] == 0.0 and plain["mc.turn_time.sd"] == 0.0
+    assert plain["mc.turn_time.p95"] == plain["turn_time"]
+
+
+def test_cli_mc(tmp_path: Path) -> None:
+    path = uncertain_file(tmp_path)
+    t = tmp_path / "t.csv"
+    pd.DataFrame({"operation.turn_weight": [7000, 9000]}).to_csv(t, index=False)
+    out = tmp_path / "r.csv"
+    args = ["batch", str(t), "--scenario", str(path), "--mc", "200", "--seed", "3", "-o", str(out)]
+    done = runner.invoke(app, args)
+    assert done.exit_code == 0, done.output
+    assert "central values" not in done.output  # --mc draws the distributions
+    got = pd.read_csv(out)
+    assert list(got["mc.failure_probability"]) == list(
+        run_batch(pd.read_csv(t), path, mc=200, seed=3)["mc.failure_probability"]
+    )
+    assert runner.invoke(app, [*args[:-2], "--mc", "0"]).exit_code == 2
+
+
 @pytest.fixture
 def deadline() -> Iterator[None]:
     """Fail instead of hanging if the local cluster does not answer in time."""
@@ -239,7 +303,7 @@ def deadline() -> Iterator[None]:
         signal.signal(signal.SIGALRM, previous)
 
 
-def test_dask_local_cluster_equals_in_process(deadline: None) -> None:
+def test_dask_local_cluster_equals_in_process(deadline: None, tmp_path: Path) -> None:
     import dask
     from distributed import Client, LocalCluster
 
@@ -247,14 +311,17 @@ def test_dask_local_cluster_equals_in_process(deadline: None) -> None:
     n = 80
     t = pd.DataFrame(
         {
-            "scenario": rng.choice(["cable_skidder.toml", "forwarder.toml"], n),
+            "scenario": rng.choice(["uncertain.toml", "forwarder.toml"], n),
             "operation.turn_weight": rng.uniform(2000, 30000, n).round(1),
             "segment[*].cone_index": np.where(
                 rng.random(n) < 0.2, np.nan, rng.uniform(-20, 250, n)
             ),
         }
     )
-    here = run_batch(t, root=EXAMPLES, max_load=True)
+    uncertain_file(tmp_path)
+    (tmp_path / "forwarder.toml").write_text((EXAMPLES / "forwarder.toml").read_text())
+    options: dict[str, Any] = {"root": tmp_path, "max_load": True, "mc": 100}
+    here = run_batch(t, **options)
     timeouts = {"distributed.comm.timeouts.connect": "20s", "distributed.comm.timeouts.tcp": "30s"}
     with (
         dask.config.set(timeouts),
@@ -268,9 +335,8 @@ def test_dask_local_cluster_equals_in_process(deadline: None) -> None:
         Client(cluster, timeout="30s") as client,
     ):
         done: list[int] = []
-        there = run_batch(
-            t, root=EXAMPLES, max_load=True, client=client, progress=done.append, partition_rows=17
-        )
+        there = run_batch(t, **options, client=client, progress=done.append, partition_rows=17)
     pd.testing.assert_frame_equal(there, here)
     assert sum(done) == n and len(done) > 2
     assert (~here["ok"]).any() and here["ok"].any()
+    assert 0 < here["mc.failure_probability"].mean() < 1

@@ -130,6 +130,22 @@ def summarize(results: pd.DataFrame, output: Path | None) -> int:
     return EXIT_OK if bad.empty else EXIT_MODEL_ERROR
 
 
+def _check_base(scenario: Path, catalog: list[Path] | None, drawn: bool) -> None:
+    """Validate ``--scenario`` (exit 2 when bad); with --mc its distributions are drawn, so
+    the loader's note that a run takes their central values is not printed."""
+    from ..scenario import ScenarioError
+    from ..uncertainty import load_uncertain
+    from .common import load_all
+
+    if not drawn:
+        load_all([scenario], catalog)
+        return
+    try:
+        load_uncertain(scenario, lazy_resolver(catalog))
+    except ScenarioError as exc:
+        raise fail_invalid(exc.report()) from None
+
+
 def batch_command(
     table: Annotated[
         Path, typer.Argument(help="Table of variants (.csv or .parquet), columns by field path.")
@@ -145,6 +161,11 @@ def batch_command(
     max_load: Annotated[
         bool, typer.Option("--max-load", help="Also each row's maximum load and what binds it.")
     ] = False,
+    mc: Annotated[
+        int | None,
+        typer.Option("--mc", min=1, help="Also N Monte Carlo draws per row (distributions)."),
+    ] = None,
+    seed: Annotated[int, typer.Option("--seed", help="Seed of the --mc draws.")] = 1,
     workers: Annotated[
         int | None, typer.Option("--workers", help="Run on a local Dask cluster of N processes.")
     ] = None,
@@ -155,16 +176,17 @@ def batch_command(
     catalog: CatalogOption = None,
 ) -> None:
     """Run every row of TABLE as a variant of its scenario: one results row per input row
-    (inputs, ok, summary, first error and segment, message). A bad row is reported with its
+    (inputs, ok, summary, first error and segment, message; with --mc N the failure
+    probability and statistics of N draws of the scenario's distributions around the
+    row). A bad row is reported with its
     row number and field path and does not stop the others. Exit 0 when every row ran, 1
     when some failed or were refused, 2 for a bad table or option."""
     from ..batch import TableError, read_table, run_batch
     from ..scenario import ScenarioError
-    from .common import load_all
 
     _check_options(output, workers, dask)
-    if scenario is not None:
-        load_all([scenario], catalog)  # a bad base is a bad option: exit 2
+    if scenario is not None:  # a bad base is a bad option: exit 2
+        _check_base(scenario, catalog, mc is not None)
     try:
         frame = read_table(table)
     except TableError as exc:
@@ -176,6 +198,8 @@ def batch_command(
                 scenario,
                 root=table.parent,
                 max_load=max_load,
+                mc=mc,
+                seed=seed,
                 client=client,
                 progress=tick,
                 preset_resolver=lazy_resolver(catalog),

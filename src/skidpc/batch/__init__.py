@@ -28,19 +28,25 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import numpy.typing as npt
 
-from .api import SUMMARY_FIELDS, PresetResolver, load, sweep
-from .scenario import Scenario, ScenarioError, read_raw
-from .scenario.paths import parse_path
+from ..api import SUMMARY_FIELDS, PresetResolver, sweep
+from ..scenario import Scenario, ScenarioError, read_raw
+from ..scenario.distributions import Distributions
+from ..scenario.paths import parse_path
+from ..uncertainty import UncertainScenario, load_uncertain
+from .files import OUTPUT_SUFFIXES, TABLE_SUFFIXES, TableError, read_table, write_table
 
 if TYPE_CHECKING:  # pragma: no cover
     import pandas as pd
 
 __all__ = [
     "MAX_LOAD_COLUMNS",
+    "OUTPUT_SUFFIXES",
     "PARTITION_ROWS",
-    "PARTITION_ROWS_MAX_LOAD",
+    "PARTITION_ROWS_SEARCH",
+    "Options",
     "PRESET",
     "SCENARIO",
+    "TABLE_SUFFIXES",
     "TableError",
     "read_table",
     "run_batch",
@@ -51,64 +57,16 @@ SCENARIO = "scenario"
 PRESET = "vehicle.preset"
 #: Rows of one base and one set of given columns per evaluation (and per Dask task).
 PARTITION_ROWS = 2_500
-#: The same with ``max_load`` (a search per row, some 40-150 ms): small tasks keep every
-#: Dask worker busy and the progress bar moving.
-PARTITION_ROWS_MAX_LOAD = 20
+#: The same with ``max_load`` (a search per row, some 40-150 ms) or ``mc`` (a Monte Carlo
+#: per row): small tasks keep every Dask worker busy and the progress bar moving.
+PARTITION_ROWS_SEARCH = 20
 #: Columns added by ``max_load=True`` (extensions.md C-3, in the row's units).
 MAX_LOAD_COLUMNS = ("max_load", "max_load_binding", "max_load_segment")
 #: Text fields a sweep varies; any other text value is part of the row's base.
 _SWEPT_TEXT = {"soil", "traffic"}
 _RESULT_COLUMNS = ("units", "ok", "error_code", "error_segment", "error_message")
-TABLE_SUFFIXES = (".csv", ".parquet", ".pq")
-OUTPUT_SUFFIXES = (".csv", ".parquet", ".xlsx")
 
 Progress = Callable[[int], None]
-
-
-class TableError(ValueError):
-    """The table itself cannot be run (unreadable, empty, a column that is no field path,
-    no scenario for its rows): nothing is computed. ``problems`` are the lines to print."""
-
-    def __init__(self, problems: Sequence[str]) -> None:
-        self.problems = list(problems)
-        super().__init__("; ".join(self.problems))
-
-
-# --------------------------------------------------------------------------- files
-def read_table(path: str | Path) -> pd.DataFrame:
-    """A batch table from a CSV or Parquet file (by its suffix); raises :class:`TableError`."""
-    import pandas as pd
-
-    path = Path(path)
-    suffix = path.suffix.lower()
-    if suffix not in TABLE_SUFFIXES:
-        raise TableError([f"{path}: give a .csv or .parquet table"])
-    try:
-        if suffix == ".csv":
-            table = pd.read_csv(path, skipinitialspace=True)
-        else:
-            table = pd.read_parquet(path)
-    except FileNotFoundError:
-        raise TableError([f"{path}: file not found"]) from None
-    except (OSError, ValueError, UnicodeDecodeError) as exc:  # pandas and pyarrow parse errors
-        raise TableError([f"{path}: cannot be read as a table ({exc})"]) from None
-    if table.empty:
-        raise TableError([f"{path}: the table has no rows"])
-    return table
-
-
-def write_table(frame: pd.DataFrame, path: Path) -> None:
-    """Write ``frame`` as CSV, Parquet or xlsx (by the suffix) to ``path`` as it is; the
-    command line writes to a temporary name and renames (see :mod:`skidpc.cli.batch`)."""
-    suffix = path.suffix.lower()
-    if suffix == ".csv":
-        frame.to_csv(path, index=False)
-    elif suffix in (".parquet", ".pq"):
-        frame.to_parquet(path, index=False)
-    elif suffix == ".xlsx":
-        frame.to_excel(path, index=False, engine="openpyxl", sheet_name="batch")
-    else:
-        raise TableError([f"{path}: write a .csv, .parquet or .xlsx file"])
 
 
 # --------------------------------------------------------------------------- cells
@@ -186,6 +144,20 @@ class Group:
     base: Scenario | None
     refusal: str | None
     positions: list[int] = field(default_factory=list)
+    distributions: Distributions = field(default_factory=Distributions)
+
+    def uncertain(self) -> UncertainScenario:
+        assert self.base is not None
+        return UncertainScenario(self.base, self.distributions)
+
+
+@dataclass(frozen=True)
+class Options:
+    """What each row gets besides its run: the maximum load, Monte Carlo draws."""
+
+    max_load: bool = False
+    mc: int | None = None
+    seed: int | None = 1
 
 
 @dataclass(frozen=True)
@@ -206,6 +178,8 @@ class _Bases:
 
     def raw_of(self, source: str | None) -> tuple[Any, str]:
         if source is None:
+            if isinstance(self.base, UncertainScenario):
+                return self.base.scenario.model_dump(exclude_none=True), "scenario"
             if isinstance(self.base, Scenario):
                 return self.base.model_dump(exclude_none=True), "scenario"
             if isinstance(self.base, Mapping):
@@ -220,9 +194,20 @@ class _Bases:
             self.raw[source] = read_raw(path)
         return self.raw[source], source_name
 
-    def build(self, source: str | None, preset: str | None, fixed: tuple[Any, ...]) -> Scenario:
-        if source is None and preset is None and isinstance(self.base, Scenario):
-            sc = self.base
+    def given(self) -> UncertainScenario | None:
+        """The base given as a scenario object, with its distributions (if any)."""
+        if isinstance(self.base, UncertainScenario):
+            return self.base
+        if isinstance(self.base, Scenario):
+            return UncertainScenario(self.base, Distributions())
+        return None
+
+    def build(
+        self, source: str | None, preset: str | None, fixed: tuple[Any, ...]
+    ) -> UncertainScenario:
+        given = self.given() if source is None else None
+        if given is not None and preset is None:
+            unc = given
         else:
             raw, name = self.raw_of(source)
             if preset is not None:  # the catalogue machine replaces the base's [vehicle]
@@ -230,10 +215,19 @@ class _Bases:
                     raise ScenarioError(name, ["not a scenario (a table of tables)"])
                 raw = {**raw, "vehicle": {"preset": preset}}
             try:
-                sc = load(raw, self.resolver)
+                unc = load_uncertain(raw, self.resolver)
             except ScenarioError as exc:
                 raise ScenarioError(name, exc.problems) from None
-        return sc.replace(dict(fixed)) if fixed else sc
+            if given is not None:  # the given base's distributions, but the machine's
+                fields = {
+                    p: d for p, d in given.distributions.items() if p.split(".")[0] != "vehicle"
+                }
+                unc = UncertainScenario(
+                    unc.scenario, Distributions(fields, given.distributions.correlate_segments)
+                )
+        if not fixed:
+            return unc
+        return UncertainScenario(unc.scenario.replace(dict(fixed)), unc.distributions)
 
 
 def _text(value: Any) -> str | None:
@@ -268,7 +262,8 @@ def plan(
         if key not in index:
             index[key] = len(groups)
             try:
-                groups.append(Group(bases.build(*key), None))
+                unc = bases.build(*key)
+                groups.append(Group(unc.scenario, None, distributions=unc.distributions))
             except ScenarioError as exc:
                 groups.append(Group(None, _refusal_text(exc)))
         g = index[key]
@@ -307,9 +302,11 @@ def _values(cells: list[Any]) -> npt.NDArray[Any]:
 
 
 def _evaluate(
-    base: Scenario, variations: dict[str, npt.NDArray[Any]], n: int, with_max_load: bool
+    group: Group, variations: dict[str, npt.NDArray[Any]], n: int, options: Options
 ) -> pd.DataFrame:
-    """One sweep of ``n`` variants of ``base``: the result columns, positions 0..n-1."""
+    """One sweep of ``n`` variants of the group's base: the result columns, rows 0..n-1."""
+    base = group.base
+    assert base is not None
     swept = variations or {"operation.turn_weight": np.full(n, base.operation.turn_weight)}
     try:
         frame = sweep(base, swept, messages=True)
@@ -317,15 +314,19 @@ def _evaluate(
         return _refused(n, base.units, "; ".join(exc.problems))
     frame.insert(0, "units", base.units)
     frame = frame.drop(columns=list(swept))
-    if with_max_load:
+    if options.max_load:
         _add_max_load(frame, base, variations)
+    if options.mc is not None:
+        from .mc import add_mc
+
+        add_mc(frame, base, group.distributions, variations, options.mc, options.seed)
     return frame
 
 
 def _add_max_load(
     frame: pd.DataFrame, base: Scenario, variations: dict[str, npt.NDArray[Any]]
 ) -> None:
-    from .api import max_load
+    from ..api import max_load
 
     found: list[tuple[float, str | None, int]] = []
     for k, code in enumerate(frame["error_code"].tolist()):
@@ -356,22 +357,22 @@ def _refused(n: int, units: str | None, message: str) -> pd.DataFrame:
     )
 
 
-def evaluate_part(
-    table: pd.DataFrame, part: Part, base: Scenario, with_max_load: bool
-) -> pd.DataFrame:
+def evaluate_part(table: pd.DataFrame, part: Part, group: Group, options: Options) -> pd.DataFrame:
     """The result columns of one part's rows (in the part's order)."""
     rows = part.positions
     variations = {p: _values([_cell(v) for v in table[p].to_numpy()[rows]]) for p in part.columns}
-    return _evaluate(base, variations, rows.size, with_max_load)
+    return _evaluate(group, variations, rows.size, options)
 
 
 # --------------------------------------------------------------------------- run
 def run_batch(
     table: pd.DataFrame,
-    base: Scenario | str | Path | Mapping[str, Any] | None = None,
+    base: Scenario | UncertainScenario | str | Path | Mapping[str, Any] | None = None,
     *,
     root: Path | None = None,
     max_load: bool = False,
+    mc: int | None = None,
+    seed: int | None = 1,
     client: Any = None,
     progress: Progress | None = None,
     preset_resolver: PresetResolver | None = None,
@@ -386,21 +387,25 @@ def run_batch(
         ``vehicle.preset`` (a catalogue machine: it replaces the base's ``[vehicle]``
         table; the row's other ``vehicle.*`` cells then apply). An empty cell keeps the
         base value.
-    base : the scenario of rows without a ``scenario`` cell (a :class:`Scenario`, a file
-        or a mapping of its tables).
+    base : the scenario of rows without a ``scenario`` cell (a :class:`Scenario`, an
+        :class:`~skidpc.uncertainty.UncertainScenario`, a file or a mapping of its tables).
     max_load : also give each row's maximum load (C-3), its binding constraint and segment.
+    mc, seed : also ``mc`` Monte Carlo draws per row of its scenario's distributions
+        (:mod:`skidpc.batch.mc`), seeded by ``seed``; the ``mc.`` columns.
     client : a ``dask.distributed.Client``; the partitions are then tasks calling this
         function on the workers (which need skidpc installed), gathered in input order.
     progress : called with the number of rows each finished partition held.
     row_numbers : the numbers messages give the rows (default 1, 2, … as a user counts).
     partition_rows : rows per evaluation and per task (default :data:`PARTITION_ROWS`, or
-        :data:`PARTITION_ROWS_MAX_LOAD` with ``max_load``); the results do not depend on it.
+        :data:`PARTITION_ROWS_SEARCH` with ``max_load`` or ``mc``); the results do not
+        depend on it.
 
     Returns the ``row`` number, the table's columns, ``units``, ``ok``, ``error_code``,
     ``error_segment`` (1-based, -1 for none), ``error_message`` (``"row N: …"``, with the
     field path for a refused row), the summary fields, with ``max_load`` the columns of
-    :data:`MAX_LOAD_COLUMNS`, and ``rut[j].passes`` when a base asks for rut depth (-1 where
-    the row has none). Raises :class:`TableError` for a table that cannot be run at all.
+    :data:`MAX_LOAD_COLUMNS`, with ``mc`` the ``mc.`` columns, and ``rut[j].passes`` when
+    a base asks for rut depth (-1 where the row has none). Raises :class:`TableError` for
+    a table that cannot be run at all.
     """
     import pandas as pd
 
@@ -408,31 +413,38 @@ def run_batch(
     numbers = np.arange(1, n + 1) if row_numbers is None else np.asarray(row_numbers)
     if numbers.shape != (n,):
         raise ValueError("row_numbers: give one number per row")
-    size = partition_rows or (PARTITION_ROWS_MAX_LOAD if max_load else PARTITION_ROWS)
+    if mc is not None and mc < 1:
+        raise ValueError("mc: give at least 1 draw")
+    options = Options(max_load, mc, seed)
+    slow = max_load or mc is not None
+    size = partition_rows or (PARTITION_ROWS_SEARCH if slow else PARTITION_ROWS)
     groups, parts = plan(table, base, root or Path.cwd(), preset_resolver, size)
     tick = progress or (lambda _: None)
-    pieces: list[pd.DataFrame] = []
-    for g in groups:
-        if g.refusal is not None:
-            units = g.base.units if g.base is not None else None
-            pieces.append(_placed(_refused(len(g.positions), units, g.refusal), g.positions))
-            tick(len(g.positions))
+    pieces = _refusals(groups, tick)
     if client is None:
         for part in parts:
-            base_of = groups[part.group].base
-            assert base_of is not None
-            pieces.append(_placed(evaluate_part(table, part, base_of, max_load), part.positions))
+            frame = evaluate_part(table, part, groups[part.group], options)
+            pieces.append(_placed(frame, part.positions))
             tick(part.positions.size)
     else:
-        pieces += _on_dask(client, table, groups, parts, numbers, max_load, tick)
-    results = _assemble(pieces, n, max_load)
+        pieces += _on_dask(client, table, groups, parts, numbers, options, tick)
+    results = _assemble(pieces, n, options)
     messages = results["error_message"].to_numpy(dtype=object)
     results["error_message"] = [
         None if _missing(m) else f"row {k}: {m}" for k, m in zip(numbers, messages, strict=True)
     ]
     inputs = table.reset_index(drop=True)
-    out = pd.concat([pd.DataFrame({"row": numbers.astype(np.int64)}), inputs, results], axis=1)
-    return out
+    return pd.concat([pd.DataFrame({"row": numbers.astype(np.int64)}), inputs, results], axis=1)
+
+
+def _refusals(groups: list[Group], tick: Progress) -> list[pd.DataFrame]:
+    pieces = []
+    for g in groups:
+        if g.refusal is not None:
+            units = g.base.units if g.base is not None else None
+            pieces.append(_placed(_refused(len(g.positions), units, g.refusal), g.positions))
+            tick(len(g.positions))
+    return pieces
 
 
 def _placed(frame: pd.DataFrame, positions: Sequence[int] | npt.NDArray[np.intp]) -> pd.DataFrame:
@@ -446,7 +458,7 @@ def _on_dask(
     groups: list[Group],
     parts: list[Part],
     numbers: npt.NDArray[Any],
-    with_max_load: bool,
+    options: Options,
     tick: Progress,
 ) -> list[pd.DataFrame]:
     """Each part as a task running :func:`run_batch` on a worker; the result columns."""
@@ -459,8 +471,10 @@ def _on_dask(
         future = client.submit(
             run_batch,
             sub,
-            groups[part.group].base,
-            max_load=with_max_load,
+            groups[part.group].uncertain(),
+            max_load=options.max_load,
+            mc=options.mc,
+            seed=options.seed,
             row_numbers=numbers[rows],
             partition_rows=max(rows.size, 1),
             pure=False,
@@ -471,7 +485,7 @@ def _on_dask(
         part = futures[future]
         done = future.result()
         frame = done.drop(columns=["row", *part.columns]).reset_index(drop=True)
-        # messages come back numbered; _assemble's numbering is applied once, here removed
+        # the worker numbered the messages; run_batch numbers them once, for every row
         frame["error_message"] = [
             None if _missing(m) else m.split(": ", 1)[1] for m in frame["error_message"]
         ]
@@ -484,22 +498,24 @@ def _rut_order(name: str) -> int:
     return int(name[len("rut[") : name.index("]")])
 
 
-def _assemble(pieces: list[pd.DataFrame], n: int, with_max_load: bool) -> pd.DataFrame:
+def _assemble(pieces: list[pd.DataFrame], n: int, options: Options) -> pd.DataFrame:
     """The result columns of every row, in input order, with one dtype per column."""
     import pandas as pd
+
+    from .mc import column_key
 
     frame = pd.concat(pieces).sort_index() if pieces else pd.DataFrame(index=range(n))
     frame = frame.reindex(range(n))
     rut = sorted((c for c in frame.columns if c.startswith("rut[")), key=_rut_order)
-    order = [*_RESULT_COLUMNS, *SUMMARY_FIELDS, *(MAX_LOAD_COLUMNS if with_max_load else ())]
-    frame = frame.reindex(columns=order + rut)
+    mc = sorted((c for c in frame.columns if c.startswith("mc.")), key=column_key)
+    extra = MAX_LOAD_COLUMNS if options.max_load else ()
+    frame = frame.reindex(columns=[*_RESULT_COLUMNS, *SUMMARY_FIELDS, *extra, *mc, *rut])
     frame["ok"] = frame["ok"].fillna(False).astype(bool)
-    for name in ("error_segment", *rut, *(("max_load_segment",) if with_max_load else ())):
+    for name in ("error_segment", *rut, *(("max_load_segment",) if extra else ())):
         frame[name] = frame[name].fillna(-1).astype(np.int64)
-    for name in SUMMARY_FIELDS + (("max_load",) if with_max_load else ()):
+    for name in (*SUMMARY_FIELDS, *(("max_load",) if extra else ()), *mc):
         frame[name] = frame[name].astype(float)
-    text = ["units", "error_code", "error_message"]
-    text += ["max_load_binding"] if with_max_load else []
+    text = ["units", "error_code", "error_message", *(["max_load_binding"] if extra else [])]
     for name in text:
         frame[name] = np.asarray([None if _missing(v) else v for v in frame[name]], dtype=object)
     return frame.reset_index(drop=True)
