@@ -13,7 +13,7 @@ from typing import Annotated, Literal
 from pydantic import Field
 
 from . import rules
-from .base import Positive, StrictModel, quantity
+from .base import StrictModel, quantity
 
 TractionModel = Literal["ashmore", "brixius", "wismer_luth"]
 LogModel = Literal["whole_tree", "rigid"]
@@ -59,7 +59,7 @@ class Brakes(StrictModel):
             "limit at full slip (mu0 of C-2) [-]"
         ),
     )
-    brake_power: Positive | None = quantity(
+    brake_power: Annotated[float, Field(gt=0, le=5_000)] | None = quantity(
         "power", "power the brakes and retarder absorb continuously (brake-capacity speed)", None
     )
 
@@ -68,8 +68,8 @@ class BogieTracks(StrictModel):
     """``[vehicle.bogie_tracks]`` (forwarder, clambunk skidder): a track over each side's
     bogie, which then acts as one wheel with the track's footprint (C-5)."""
 
-    width: Positive = quantity("machine_length", "track width")
-    contact_length: Positive = quantity(
+    width: Annotated[float, Field(gt=0, le=2_000)] = quantity("machine_length", "track width")
+    contact_length: Annotated[float, Field(gt=0, le=2_000)] = quantity(
         "machine_length", "length of track on the ground under one bogie"
     )
 
@@ -95,13 +95,13 @@ class MaxLoad(StrictModel):
             "max_rut_depth on every segment"
         ),
     )
-    max_rear_front_ratio: Annotated[float, Field(gt=1)] | None = Field(
+    max_rear_front_ratio: Annotated[float, Field(gt=1, le=100)] | None = Field(
         None, description="largest rear over front axle load, loaded; wheeled only [-]"
     )
-    max_front_axle_load: Positive | None = quantity(
+    max_front_axle_load: Annotated[float, Field(gt=0, le=500_000)] | None = quantity(
         "weight", "largest front axle load; wheeled only", None
     )
-    max_rear_axle_load: Positive | None = quantity(
+    max_rear_axle_load: Annotated[float, Field(gt=0, le=500_000)] | None = quantity(
         "weight", "largest rear axle (or bogie) load; wheeled only", None
     )
 

@@ -19,13 +19,13 @@ from ..units import INPUT_UNITS
 from . import rules
 from .base import (
     UNIT_KEY,
-    NonNegative,
     Percent,
-    Positive,
     StrictModel,
     _plain,
     quantity,
 )
+from .base import NonNegative as NonNegative  # re-exported
+from .base import Positive as Positive  # re-exported
 from .base import unit_suffix as unit_suffix  # re-exported
 from .extensions import BogieTracks, Brakes, MaxLoad, ModelOptions
 from .rules import (
@@ -34,6 +34,25 @@ from .rules import (
     DEFAULT_SKID_RESISTANCE,
     DEFAULT_WORKPACE,
 )
+
+# Physical upper bounds (docs/scenario.md, "Upper bounds"): far above any logging machine
+# or trail in either unit system; the number applies as written and, in an SI file, once
+# more after conversion to US units (as every range does).
+Weight = Annotated[float, Field(gt=0, le=500_000)]  # lb | kg
+Load = Annotated[float, Field(ge=0, le=500_000)]  # lb | kg
+Power = Annotated[float, Field(gt=0, le=5_000)]  # hp | kW
+Size = Annotated[float, Field(gt=0, le=2_000)]  # in | cm
+Height = Annotated[float, Field(ge=0, le=2_000)]  # in | cm
+Offset = Annotated[float, Field(ge=-2_000, le=2_000)]  # in | cm
+Speed = Annotated[float, Field(ge=0, le=200)]  # mph | km/h
+GearSpeed = Annotated[float, Field(gt=0, le=200)]  # mph | km/h
+Inflation = Annotated[float, Field(gt=0, le=5_000)]  # psi | kPa
+Distance = Annotated[float, Field(gt=0, le=100_000)]  # ft | m
+LogLength = Annotated[float, Field(gt=0, le=500)]  # ft | m
+PerSide = Annotated[int, Field(ge=0, le=20)]  # rollers or road wheels on one side
+Coefficient = Annotated[float, Field(ge=0, le=10)]
+#: Segments of one scenario.
+MAX_SEGMENTS = 10_000
 
 WHEELED_KINDS = ("rubber_tired_skidder", "forwarder", "clambunk_skidder")
 TRACKED_KINDS = ("tracked_skidder",)
@@ -44,21 +63,19 @@ BOGIE_KINDS = ("forwarder", "clambunk_skidder")
 # --------------------------------------------------------------------------- vehicle
 class VehicleCommon(StrictModel):
     preset: str | None = Field(None, description="catalogue machine the fields override")
-    weight: Positive = quantity("weight", "empty machine weight")
-    engine_power: Positive = quantity("power", "flywheel power")
+    weight: Weight = quantity("weight", "empty machine weight")
+    engine_power: Power = quantity("power", "flywheel power")
     driveline_efficiency: Percent = quantity("percent", "percent of flywheel power delivered")
-    cg_x: float = quantity(
+    cg_x: Offset = quantity(
         "machine_length", "centre of gravity behind the front axle / track front"
     )
-    cg_height: NonNegative = quantity("machine_length", "centre of gravity height")
-    hitch_x: float = quantity("machine_length", "lead point / load centre position")
-    hitch_height: NonNegative = quantity("machine_length", "lead point height")
-    min_speed: NonNegative | None = quantity(
+    cg_height: Height = quantity("machine_length", "centre of gravity height")
+    hitch_x: Offset = quantity("machine_length", "lead point / load centre position")
+    hitch_height: Height = quantity("machine_length", "lead point height")
+    min_speed: Speed | None = quantity(
         "speed", "lowest usable speed; absent or 0: 1.5 mph (2.414 km/h)", None
     )
-    max_speed: NonNegative | None = quantity(
-        "speed", "speed cap; absent or 0: 18 mph (28.97 km/h)", None
-    )
+    max_speed: Speed | None = quantity("speed", "speed cap; absent or 0: 18 mph (28.97 km/h)", None)
 
     @property
     def effective_min_speed(self) -> float:
@@ -72,17 +89,17 @@ class VehicleCommon(StrictModel):
 
 
 class Tires(StrictModel):
-    diameter: Positive = quantity("machine_length", "overall tire diameter")
-    width: Positive = quantity("machine_length", "section width")
-    rim_diameter: Positive = quantity("machine_length", "rim diameter")
-    ply_rating: Positive = Field(description="ply rating [-]")
-    front_inflation: Positive = quantity("pressure", "front tire inflation pressure")
-    rear_inflation: Positive = quantity("pressure", "rear tire inflation pressure")
+    diameter: Size = quantity("machine_length", "overall tire diameter")
+    width: Size = quantity("machine_length", "section width")
+    rim_diameter: Size = quantity("machine_length", "rim diameter")
+    ply_rating: Annotated[float, Field(gt=0, le=100)] = Field(description="ply rating [-]")
+    front_inflation: Inflation = quantity("pressure", "front tire inflation pressure")
+    rear_inflation: Inflation = quantity("pressure", "rear tire inflation pressure")
     # Part C (extensions.md): C-0 published ratings, C-1 the deflection of the tire
-    front_rated_load: Positive | None = quantity(
+    front_rated_load: Weight | None = quantity(
         "weight", "published rated load of one front tire (C-0); absent: the seed's formula", None
     )
-    rear_rated_load: Positive | None = quantity(
+    rear_rated_load: Weight | None = quantity(
         "weight", "published rated load of one rear tire (C-0); absent: the seed's formula", None
     )
     deflection_ratio: Annotated[float, Field(gt=0, le=0.5)] | None = Field(
@@ -113,8 +130,8 @@ class Tires(StrictModel):
 
 
 class WheeledVehicle(VehicleCommon):
-    wheelbase: Positive = quantity("machine_length", "front axle to rear axle or bogie centre")
-    ballast_per_front_wheel: NonNegative = quantity("weight", "ballast per front wheel", 0.0)
+    wheelbase: Size = quantity("machine_length", "front axle to rear axle or bogie centre")
+    ballast_per_front_wheel: Load = quantity("weight", "ballast per front wheel", 0.0)
     tires: Tires
     brakes: Brakes | None = Field(None, description="braking analysis settings (C-2)")
 
@@ -134,8 +151,8 @@ class ClambunkSkidder(WheeledVehicle):
 
 
 class Gear(StrictModel):
-    speed: Positive = quantity("speed", "gear speed")
-    drawbar_pull: Positive = quantity("weight", "drawbar pull at that speed")
+    speed: GearSpeed = quantity("speed", "gear speed")
+    drawbar_pull: Weight = quantity("weight", "drawbar pull at that speed")
 
 
 class TrackedSkidder(VehicleCommon):
@@ -146,21 +163,21 @@ class TrackedSkidder(VehicleCommon):
         "model, whose drawbar-pull curve carries the power (B-11)",
         None,
     )
-    track_length: Positive = quantity("machine_length", "length of track on the ground")
-    track_width: Positive = quantity("machine_length", "track shoe width")
-    grouser_height: Positive = quantity("machine_length", "grouser height")
-    shoe_area: Positive = quantity("area", "ground area of one shoe")
-    track_rollers: Annotated[int, Field(ge=0)] = Field(0, description="rollers per side (rigid)")
-    road_wheels: Annotated[int, Field(ge=0)] = Field(
-        0, description="road wheels per side (flexible)"
+    track_length: Size = quantity("machine_length", "length of track on the ground")
+    track_width: Size = quantity("machine_length", "track shoe width")
+    grouser_height: Size = quantity("machine_length", "grouser height")
+    shoe_area: Annotated[float, Field(gt=0, le=100_000)] = quantity(
+        "area", "ground area of one shoe"
     )
-    road_wheel_diameter: Positive | None = quantity(
+    track_rollers: PerSide = Field(0, description="rollers per side (rigid)")
+    road_wheels: PerSide = Field(0, description="road wheels per side (flexible)")
+    road_wheel_diameter: Size | None = quantity(
         "machine_length", "track roller / road wheel diameter, needed for rut depth", None
     )
     track_type: Literal["rigid", "flexible"] = "rigid"
-    min_clearance: Positive = quantity("machine_length", "minimum ground clearance")
+    min_clearance: Size = quantity("machine_length", "minimum ground clearance")
     powershift: bool = False
-    compaction_resistance_factor: Positive = 1.0
+    compaction_resistance_factor: Annotated[float, Field(gt=0, le=10)] = 1.0
     gears: list[Gear] = Field(min_length=1, max_length=6, description="lowest gear first")
 
     @model_validator(mode="after")
@@ -199,23 +216,27 @@ TRACKED_ONLY_FIELDS = (
 
 # --------------------------------------------------------------------------- operation
 class Operation(StrictModel):
-    turn_weight: NonNegative = quantity("weight", "weight of the logs of one turn")
-    log_length: Positive | None = quantity("trail_length", "tree/log length", None)
+    turn_weight: Load = quantity("weight", "weight of the logs of one turn")
+    log_length: LogLength | None = quantity("trail_length", "tree/log length", None)
     butt_first: bool = True
     arch: bool = False
-    skid_resistance: NonNegative = DEFAULT_SKID_RESISTANCE
+    skid_resistance: Coefficient = DEFAULT_SKID_RESISTANCE
     suspension: Literal["dragged", "full"] | None = Field(
         None, description='"dragged" or "full"; default "full" for a forwarder'
     )
     workpace: Annotated[float, Field(ge=0, le=100)] = quantity("percent", default=DEFAULT_WORKPACE)
-    terminal_time: NonNegative = quantity("time", "minutes per turn not travelling")
+    terminal_time: Annotated[float, Field(ge=0, le=1_440)] = quantity(
+        "time", "minutes per turn not travelling"
+    )
     delay: Annotated[float, Field(ge=0, lt=100)] = quantity("percent", default=0.0)
-    operating_cost: NonNegative = quantity("cost", "machine and operator cost")
-    weight_per_mbf: Positive | None = quantity(
+    operating_cost: Annotated[float, Field(ge=0, le=100_000)] = quantity(
+        "cost", "machine and operator cost"
+    )
+    weight_per_mbf: Weight | None = quantity(
         "weight", "log weight of 1000 board feet (at least one weight_per_* is required)", None
     )
-    weight_per_ccf: Positive | None = quantity("weight", "log weight of 100 cubic feet", None)
-    weight_per_m3: Positive | None = quantity(
+    weight_per_ccf: Weight | None = quantity("weight", "log weight of 100 cubic feet", None)
+    weight_per_m3: Weight | None = quantity(
         "weight", "log weight of one cubic metre; adds production per m3 and cost per m3", None
     )
     required_trips: Annotated[int, Field(ge=1, le=500)] | None = Field(
@@ -224,21 +245,21 @@ class Operation(StrictModel):
         "every segment; a segment whose rut limit comes first is warned about",
     )
     # Part C (extensions.md): C-2 braking (wheeled machines), C-4 the rigid log
-    stopping_distance: Positive | None = quantity(
+    stopping_distance: Annotated[float, Field(gt=0, le=10_000)] | None = quantity(
         "trail_length",
         "distance within which the machine must stop; enables the braking analysis "
         "(C-2, wheeled machines)",
         None,
     )
-    reaction_time: NonNegative | None = quantity(
+    reaction_time: Annotated[float, Field(ge=0, le=60)] | None = quantity(
         "seconds", "driver's reaction time before braking (C-2); absent: 1.5 s", None
     )
-    hold_distance: NonNegative | None = quantity(
+    hold_distance: Annotated[float, Field(ge=0, le=500)] | None = quantity(
         "trail_length",
         "from the held end of the log to the hold point, rigid log model (C-4); absent: 0",
         None,
     )
-    log_cg_distance: Positive | None = quantity(
+    log_cg_distance: LogLength | None = quantity(
         "trail_length",
         "from the held end of the log to its centre of gravity, rigid log model (C-4); "
         "absent: 0.4 x log_length, x 1.5 top first",
@@ -275,15 +296,15 @@ class Operation(StrictModel):
 
 
 class Segment(StrictModel):
-    distance: Positive = quantity("trail_length", "slope distance")
+    distance: Distance = quantity("trail_length", "slope distance")
     slope: Annotated[float, Field(ge=-100, le=100)] = quantity(
         "percent", "percent, + adverse in the loaded direction"
     )
-    cone_index: Positive = quantity("pressure", "rating cone index")
+    cone_index: Annotated[float, Field(gt=0, le=20_000)] = quantity("pressure", "rating cone index")
     soil: Literal["fine", "coarse"] = "fine"
     traffic: Literal["single", "multiple"] = "single"
-    slash: NonNegative = quantity("slash", "slash on the trail", 0.0)
-    max_rut_depth: Positive | None = quantity("machine_length", "largest acceptable rut", None)
+    slash: Annotated[float, Field(ge=0, le=1_000)] = quantity("slash", "slash on the trail", 0.0)
+    max_rut_depth: Size | None = quantity("machine_length", "largest acceptable rut", None)
 
 
 class Scenario(StrictModel):
@@ -291,7 +312,7 @@ class Scenario(StrictModel):
     title: str = ""
     vehicle: Vehicle
     operation: Operation
-    segment: list[Segment] = Field(min_length=1)
+    segment: list[Segment] = Field(min_length=1, max_length=MAX_SEGMENTS)
     model: ModelOptions | None = Field(None, description="the equations used (Part C)")
     max_load: MaxLoad | None = Field(
         None, description="the maximum-load search (C-3); present, even empty, turns it on"
