@@ -233,12 +233,27 @@ def _numbers(data: Any, at: str = "") -> Iterator[tuple[str, Any]]:
         yield at, data
 
 
+def _inside(path: str, table: str) -> bool:
+    """``path`` is ``table`` or a field of it (``scenario`` holds everything)."""
+    return table in ("", "scenario") or path == table or path.startswith((table + ".", table + "["))
+
+
+def _names(path: str, line: str, kind: str | None, loc: Loc) -> bool:
+    """The line at ``path`` names the mutated field ``loc``."""
+    target, name = fmt(loc), str(loc[-1])
+    if _inside(path, target) or target in line:  # the field, a part of it, or its path
+        return True
+    if not _inside(target, path):
+        return kind == "missing" and _inside(path, fmt(loc[:-1]))  # what it made required
+    # a table holding the field: its name in the line (cross-field rules, unknown names)
+    return name in line or kind in ("missing", "extra") and "field" in line
+
+
 def check_refusal(problems: list[str], kind: str | None, loc: Loc | None) -> str | None:
     """None when the refusal is well formed, else the failure's key."""
     if not problems:
         return "refusal_without_problems"
     named = False
-    target = fmt(loc) if loc is not None else None
     for line in problems:
         if len(line) > 1000:
             return "refusal_line_too_long"
@@ -251,24 +266,9 @@ def check_refusal(problems: list[str], kind: str | None, loc: Loc | None) -> str
         m = PATH_RE.match(line)
         if m is None:
             return "refusal_line_without_path"
-        path = m.group(1)
-        if target is None:
-            continue
-        name = str(loc[-1]) if loc else ""
-        if (
-            path == target
-            or path.startswith(target + ".")
-            or path.startswith(target + "[")
-            or target.startswith(path)
-            and (name in line or kind == "missing")
-            or kind == "extra"
-            and target.startswith(path)
-            and "unknown field" in line
-        ):
+        if loc is not None and _names(m.group(1), line, kind, loc):
             named = True
-        elif kind == "missing" and loc is not None and path.startswith(fmt(loc[:-1])):
-            named = True  # a missing table's required fields, or what it made required
-    if target is not None and not named:
+    if loc is not None and not named:
         return "refusal_names_another_field"
     return None
 
@@ -279,7 +279,8 @@ def check_result(sc: Any, curves: Any, result: Any) -> str | None:
     for at, value in _numbers(dump):
         if isinstance(value, float) and not math.isfinite(value):
             return f"non_finite:{at}"
-    if curves is not None:
+    codes = {d.code for d in result.diagnostics}
+    if curves is not None and "not_finite" not in codes:
         for c in curves:
             if not all(math.isfinite(float(x)) for x in c):
                 return "non_finite:rut_curve"

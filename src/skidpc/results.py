@@ -284,17 +284,23 @@ class RunResult(BaseModel):
         for summary in (data["summary"], (data.get("max_load") or {}).get("summary")):
             if summary is not None and summary["production_m3_per_hour"] is None:
                 del summary["production_m3_per_hour"], summary["cost_per_m3"]
-        return _finite(data)
+        return finite_json(data)
 
     def to_json(self, indent: int | None = 2) -> str:
         return json.dumps(self.to_dict(), indent=indent, allow_nan=False)
 
 
-def _finite(data: Any) -> Any:
+def finite_json(data: Any) -> Any:
+    """JSON-ready data with every non-finite float as null (NumPy floats included). The
+    analysis has already nulled them with a ``not_finite`` diagnostic; this keeps the
+    output valid JSON whatever happens."""
     if isinstance(data, float):
         return data if math.isfinite(data) else None
     if isinstance(data, dict):
-        return {k: _finite(v) for k, v in data.items()}
-    if isinstance(data, list):
-        return [_finite(v) for v in data]
+        return {k: finite_json(v) for k, v in data.items()}
+    if isinstance(data, list | tuple):
+        return [finite_json(v) for v in data]
     return data
+
+
+_finite = finite_json  # the former private name

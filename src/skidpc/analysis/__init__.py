@@ -17,6 +17,7 @@ from ..models.rut import MAX_ROUND_TRIPS, rut_curve
 from ..results import RunResult
 from ..scenario import Scenario
 from ..units import UnitSystem, output_factor
+from .finite import curve_note, finite_result
 from .pipeline import Evaluation, evaluate, result_of
 from .values import ScenarioValues
 
@@ -33,7 +34,8 @@ def run(scenario: Scenario, units: UnitSystem | None = None) -> RunResult:
 
     With a ``[max_load]`` table the result carries the maximum load for the conditions
     (extensions.md C-3, :func:`.maxload.max_load`)."""
-    return _result(scenario.to_us(), evaluate_scenario(scenario)).in_units(units or scenario.units)
+    result = _result(scenario.to_us(), evaluate_scenario(scenario))
+    return finite_result(result.in_units(units or scenario.units))
 
 
 def _result(us: Scenario, ev: Evaluation) -> RunResult:
@@ -43,7 +45,7 @@ def _result(us: Scenario, ev: Evaluation) -> RunResult:
     if us.wants_max_load:
         from .maxload import max_load
 
-        result = result.model_copy(update={"max_load": max_load(us)})
+        result = finite_result(result.model_copy(update={"max_load": max_load(us)}))
     return result
 
 
@@ -72,10 +74,15 @@ def rut_curves(
     """The run's result and, when the rut analysis ran, its curves (rut after 1..N trips)."""
     system: UnitSystem = units or scenario.units
     result, ruts = pass_ruts(scenario)
-    result = result.in_units(system)
+    result = finite_result(result.in_units(system))
     if ruts is None:
         return RutCurves(result, None, None)
     f = output_factor("machine_length", system)
-    curves = list(rut_curve(ruts, round_trips) * f)
+    with np.errstate(all="ignore"):
+        curves = list(rut_curve(ruts, round_trips) * f)
     limits = [float(s.max_rut_depth or 0.0) * f for s in scenario.to_us().segment]
+    bad = [j + 1 for j, c in enumerate(curves) if not np.isfinite(c).all()]
+    if bad:
+        notes = [curve_note(j) for j in bad]
+        result = result.model_copy(update={"diagnostics": [*result.diagnostics, *notes]})
     return RutCurves(result, curves, limits)

@@ -29,6 +29,7 @@ from ..results import (
 )
 from ..scenario import Scenario
 from . import diagnostics as diag
+from .finite import cost_notes, finite_result
 from .values import ScenarioValues
 
 FloatArray = npt.NDArray[np.float64]
@@ -276,6 +277,12 @@ def _required_trips_warnings(ev: Evaluation, v: int) -> list[Diagnostic]:
 
 
 def result_of(ev: Evaluation, v: int = 0) -> RunResult:
+    """Variant ``v`` of an evaluation as the typed result (US units): :func:`_result_of`
+    with every number finite, or null with a ``not_finite`` warning (:mod:`.finite`)."""
+    return finite_result(_result_of(ev, v))
+
+
+def _result_of(ev: Evaluation, v: int) -> RunResult:
     """Variant ``v`` of an evaluation as the typed result (US units).
 
     A mobility error stops everything: no summary, no rut. Otherwise the production
@@ -296,6 +303,9 @@ def result_of(ev: Evaluation, v: int = 0) -> RunResult:
     common["segments"] = _segment_results(ev, v, S)
     summary = _summary(ev, v)
     notes = ev.model.warnings(ev.values, ev.segments, v)  # the extensions' warnings
+    op = sc.operation
+    weights = {u: getattr(op, f"weight_per_{u}") for u in VOLUME_UNITS}
+    notes += cost_notes(summary, weights)
     if ev.rut is None:
         return RunResult(**common, ok=True, summary=summary, rut=None, diagnostics=notes)
     blocked = int(ev.rut_blocked[v])

@@ -170,6 +170,7 @@ def rut_command(
     """Print the rut curve: rut depth after each round trip, per segment."""
     from ..analysis import rut_curves
     from ..report import print_result
+    from ..results import finite_json
 
     check_files([file])
     ((path, sc),) = load_all([file], catalog)
@@ -183,8 +184,11 @@ def rut_command(
     if fmt is RutFormat.json:
         from ..export import rut_curve_data
 
-        data = rut_curve_data(result, curves, limits)
-        sys.stdout.write(json.dumps(data, indent=2) + "\n")
+        data = finite_json(rut_curve_data(result, curves, limits))
+        nulls = [d.model_dump() for d in result.diagnostics if d.code == "not_finite"]
+        if nulls:  # why a number is null (the key appears only then)
+            data["diagnostics"] = nulls
+        sys.stdout.write(json.dumps(data, indent=2, allow_nan=False) + "\n")
     elif fmt is RutFormat.csv:
         from ..export import rut_curve_csv
 

@@ -37,14 +37,14 @@ def _speeds(sc: Scenario) -> str | None:
         return None
     low, high = rules.speed_limits(v.min_speed or 0.0, v.max_speed or 0.0, sc.units)
     return (
-        f"vehicle: min_speed ({float(low):g}) must be below max_speed "
+        f"vehicle.min_speed: min_speed ({float(low):g}) must be below vehicle.max_speed "
         f"({float(high):g}) after the defaults (absent or 0 means the default)"
     )
 
 
 def _log_length(sc: Scenario) -> str | None:
     if sc.suspension == "dragged" and sc.operation.log_length is None:
-        return "operation.log_length is required when the logs are dragged"
+        return "operation.log_length: required when the logs are dragged"
     return None
 
 
@@ -57,12 +57,12 @@ def _arch(sc: Scenario) -> str | None:
     offset, H, x = rules.arch_terms(v.hitch_height, op.log_length, sc.units, tracked=sc.is_tracked)
     if not math.isfinite(x):
         return (
-            f"operation.log_length ({op.log_length:g}) is too large: it overflows "
+            f"operation.log_length = {op.log_length:g}: too large, it overflows "
             "once converted to feet"
         )
     return (
         f"operation.log_length ({op.log_length:g}) is too short for the hitch height "
-        f"({v.hitch_height:g}): the arch log model needs |H| < x with "
+        f"(vehicle.hitch_height = {v.hitch_height:g}): the arch log model needs |H| < x with "
         f"H = hitch height - {offset} ft = {H:.3f} ft and x = 0.8·log length - 1 ft "
         f"= {x:.3f} ft"
     )
@@ -99,7 +99,7 @@ def _rigid_log(sc: Scenario) -> str | None:
         return (
             f"operation.log_length = {op.log_length!r}: with the rigid log model, "
             f"log_length - hold_distance ({shown(l3 - g)}) must exceed the hold point's "
-            f"height H (hitch_height {v.hitch_height!r}, {shown(H)}); the log would hang "
+            f"height H (vehicle.hitch_height = {v.hitch_height!r}, {shown(H)}); the log would hang "
             'free: use suspension = "full"'
         )
     if not rules.rigid_log_cg_beyond_hold(c, g):
@@ -133,7 +133,7 @@ def rigid_terms(sc: Scenario) -> tuple[float, float, float, float]:
 def _tracked_rut(sc: Scenario) -> str | None:
     v = sc.vehicle
     if sc.is_tracked and sc.wants_rut and getattr(v, "road_wheel_diameter", 0) is None:
-        return "vehicle.road_wheel_diameter is required for the tracked rut depth"
+        return "vehicle.road_wheel_diameter: required for the tracked rut depth"
     return None
 
 

@@ -198,6 +198,7 @@ def describe_error(err: Mapping[str, Any], raw: Mapping[str, Any]) -> str:
         near = difflib.get_close_matches(name, allowed, n=1, cutoff=0.6)
         hint = f"; did you mean '{near[0]}'?" if near else ""
         given_name = f"'{name}'" if plain_name(name) else shown(name)
+        path = path or "scenario"  # a name no path can show, at the top level
         return f"{path}: unknown field {given_name}{hint} (allowed: {', '.join(allowed)})"
     if etype == "missing":
         return f"{path}: required field is missing"
@@ -257,6 +258,12 @@ def _find_non_finite(data: Any, loc: tuple[int | str, ...] = ()) -> list[str]:
         elif isinstance(value, Mapping | list) and len(at) >= MAX_DEPTH:
             out.append(f"{format_path(at)}: nested too deeply for a scenario")
         elif isinstance(value, Mapping):
+            for k in value:
+                if isinstance(k, str) and _has_lone_surrogate(k):
+                    out.append(
+                        f"{format_path(at) or 'scenario'}: the field name {shown(k)} is not "
+                        "valid Unicode text (a lone surrogate)"
+                    )
             stack += reversed([(v, (*at, k)) for k, v in value.items()])
         elif isinstance(value, list):
             stack += reversed([(v, (*at, i)) for i, v in enumerate(value)])

@@ -1,0 +1,131 @@
+"""Every number of a result finite, or null with a diagnostic that says why (issue 15).
+
+The models guard their divisions where valid inputs reach them; what is left — inputs far
+from any logging machine that still pass validation (a 1e200 ft stopping distance, a log
+weight of 1e-300 lb per MBF) — is caught here, once, on the typed result: a non-finite
+number becomes null and the run gets a ``not_finite`` warning naming the fields. A cost per
+unit of a run that produces nothing (a turn weight of 0) is null with the info
+``cost_undefined``.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+from pydantic import BaseModel
+
+from ..results import Diagnostic, MaxLoad, RunResult, Summary
+
+VOLUME_UNITS = ("mbf", "ccf", "m3")
+_UNIT_NAMES = {"mbf": "MBF", "ccf": "CCF", "m3": "m3"}
+
+NOT_FINITE_SUGGESTION = (
+    "check the magnitudes and units of the inputs: these values are far outside those of "
+    "logging machines and trails, where the equations overflow"
+)
+
+
+def _nulled(obj: BaseModel, prefix: str, found: list[str]) -> BaseModel:
+    """``obj`` with its non-finite float fields (nested models too) set to None; the
+    paths of those fields are appended to ``found``."""
+    update: dict[str, Any] = {}
+    for name in type(obj).model_fields:
+        value = getattr(obj, name)
+        if isinstance(value, float) and not math.isfinite(value):
+            update[name] = None
+            found.append(f"{prefix}{name}")
+        elif isinstance(value, BaseModel):
+            new = _nulled(value, f"{prefix}{name}.", found)
+            if new is not value:
+                update[name] = new
+    return obj.model_copy(update=update) if update else obj
+
+
+def _note(segment: int | None, where: str, fields: list[str]) -> Diagnostic:
+    return Diagnostic.worded(
+        "warning",
+        "not_finite",
+        segment,
+        "{where}: {fields} not finite for these inputs (the equations overflow); "
+        "reported as null",
+        NOT_FINITE_SUGGESTION,
+        where=where,
+        fields=", ".join(fields) + (" is" if len(fields) == 1 else " are"),
+    )
+
+
+def curve_note(segment: int) -> Diagnostic:
+    """``not_finite`` for a rut curve (rut depth after each round trip) that overflows; its
+    non-finite points are null in the JSON of ``skidpc rut``."""
+    return _note(segment, f"Rut depth, segment {segment}", ["the rut curve"])
+
+
+def _max_load_nulled(ml: MaxLoad, notes: list[Diagnostic]) -> MaxLoad:
+    found: list[str] = []
+    segments = [_nulled(s, f"max_load.segments[{s.index}].", found) for s in ml.segments]
+    out = _nulled(ml.model_copy(update={"segments": segments}), "max_load.", found)
+    if found:
+        notes.append(_note(None, "Maximum load", found))
+    assert isinstance(out, MaxLoad)
+    return out
+
+
+def finite_result(result: RunResult) -> RunResult:
+    """``result`` with every non-finite number null and a ``not_finite`` warning for each
+    segment (and for the summary, the rut table, the maximum load) that had one."""
+    notes: list[Diagnostic] = []
+    segments = []
+    for seg in result.segments:
+        found: list[str] = []
+        segments.append(_nulled(seg, "", found))
+        if found:
+            notes.append(_note(seg.index, f"Segment {seg.index}", found))
+    update: dict[str, Any] = {"segments": segments}
+    if result.summary is not None:
+        found = []
+        update["summary"] = _nulled(result.summary, "", found)
+        if found:
+            notes.append(_note(None, "Summary", found))
+    if result.rut is not None:
+        rut = []
+        for row in result.rut:
+            found = []
+            rut.append(_nulled(row, "", found))
+            if found:
+                notes.append(_note(row.index, f"Rut depth, segment {row.index}", found))
+        update["rut"] = rut
+    if result.max_load is not None:
+        update["max_load"] = _max_load_nulled(result.max_load, notes)
+    if not notes:
+        return result
+    update["diagnostics"] = [*result.diagnostics, *notes]
+    return result.model_copy(update=update)
+
+
+def cost_notes(summary: Summary, weights: dict[str, float | None]) -> list[Diagnostic]:
+    """``cost_undefined`` for each volume unit whose log weight is given but whose cost is
+    null: the run produces nothing (turn weight 0) or its turn time is not finite."""
+    out = []
+    for unit in VOLUME_UNITS:
+        if weights.get(unit) is None or getattr(summary, f"cost_per_{unit}") is not None:
+            continue
+        finite_time = math.isfinite(summary.turn_time)
+        if summary.turn_weight == 0:
+            reason = "the turn weight is 0, so production is 0"
+        elif not finite_time:
+            reason = "the turn time is not finite (a speed of 0), so production is 0"
+        else:
+            reason = "production is 0 or not finite"
+        out.append(
+            Diagnostic.worded(
+                "info",
+                "cost_undefined",
+                None,
+                "The cost per {unit} is undefined: {reason}; it is reported as null",
+                None,
+                unit=_UNIT_NAMES[unit],
+                reason=reason,
+            )
+        )
+    return out
