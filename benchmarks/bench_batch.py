@@ -4,6 +4,7 @@ cluster, and against a loop of ``skidpc.run(base.replace(row))``.
     python benchmarks/bench_batch.py                       # 10,000 rows over 2 bases
     python benchmarks/bench_batch.py --rows 100000 --segments 10
     python benchmarks/bench_batch.py --max-load-rows 400   # the C-3 search per row too
+    python benchmarks/bench_batch.py --mc-rows 400         # 1,000 Monte Carlo draws per row
 
 The table varies the turn weight, every segment's cone index and slope, and the machine
 weight over two bases (the cable skidder and the forwarder of ``examples/``, their
@@ -95,6 +96,8 @@ def main() -> None:
     parser.add_argument("--sample", type=int, default=300, help="rows of the loop")
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--max-load-rows", type=int, default=0)
+    parser.add_argument("--mc-rows", type=int, default=0)
+    parser.add_argument("--draws", type=int, default=1000)
     args = parser.parse_args()
 
     import tempfile
@@ -146,6 +149,26 @@ def main() -> None:
                     f"run_batch --max-load --workers {args.workers}", len(small), seconds, ml_loop
                 )
                 pd.testing.assert_frame_equal(ml_there, ml_here)
+            if args.mc_rows:
+                mc_bench(table.head(args.mc_rows), root, client, args)
+
+
+def mc_bench(table: pd.DataFrame, root: Path, client: Any, args: argparse.Namespace) -> None:
+    """``--mc`` on the cable skidder with distributions: in-process and on the cluster."""
+    raw = skidpc.scenario.read_raw(root / BASES[0])
+    for seg in raw["segment"]:
+        seg["cone_index"] = {"dist": "normal", "mean": seg["cone_index"], "sd": 30}
+    import tomli_w
+
+    (root / "uncertain.toml").write_text(tomli_w.dumps(raw))
+    table = table.drop(columns=["segment[*].cone_index"]).assign(scenario="uncertain.toml")
+    print(f"with --mc {args.draws} (cone index of every segment drawn), {len(table):,} rows:")
+    run_batch(table.head(5), root=root, mc=args.draws)  # warm up (scipy)
+    seconds, here = timed(table, root, mc=args.draws)
+    report("run_batch --mc in-process", len(table), seconds)
+    seconds, there = timed(table, root, mc=args.draws, client=client)
+    report(f"run_batch --mc --workers {args.workers}", len(table), seconds)
+    pd.testing.assert_frame_equal(there, here)
 
 
 if __name__ == "__main__":
