@@ -246,7 +246,8 @@ def _names(path: str, line: str, kind: str | None, loc: Loc) -> bool:
     if not _inside(target, path):
         return kind == "missing" and _inside(path, fmt(loc[:-1]))  # what it made required
     # a table holding the field: its name in the line (cross-field rules, unknown names)
-    return name in line or kind in ("missing", "extra") and "field" in line
+    spoken = name.replace("_", " ")
+    return name in line or spoken in line or kind in ("missing", "extra") and "field" in line
 
 
 def check_refusal(problems: list[str], kind: str | None, loc: Loc | None) -> str | None:
@@ -321,16 +322,20 @@ def run_case(raw: Any, kind: str | None, loc: Loc | None, budget: float) -> tupl
     import skidpc
     from skidpc.analysis import rut_curves
 
-    warnings.simplefilter("ignore")
     signal.signal(signal.SIGALRM, _alarm)
     signal.setitimer(signal.ITIMER_REAL, budget)
     try:
-        try:
-            sc = skidpc.load(raw)
-        except skidpc.ScenarioError as exc:
-            return "refused", check_refusal(exc.problems, kind, loc)
-        result, curves, _ = rut_curves(sc)
+        with warnings.catch_warnings(record=True) as seen:
+            warnings.simplefilter("always")
+            try:
+                sc = skidpc.load(raw)
+            except skidpc.ScenarioError as exc:
+                return "refused", check_refusal(exc.problems, kind, loc)
+            result, curves, _ = rut_curves(sc)
         outcome = "ran" if result.ok else "ran_error"
+        if seen:  # a warning on the terminal (an error under python -W error)
+            w = seen[0]
+            return outcome, f"warning:{w.category.__name__}:{Path(w.filename).name}:{w.lineno}"
         return outcome, check_result(sc, curves, result)
     except CaseTimeoutError:
         return "timeout", "timeout"

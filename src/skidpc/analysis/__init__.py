@@ -57,7 +57,8 @@ def pass_ruts(scenario: Scenario) -> tuple[RunResult, npt.NDArray[np.float64] | 
     result = _result(ev.values.scenario, ev)
     if result.rut is None:
         return result, None
-    return result, ev.model.pass_ruts(ev.values, ev.segments)[0]
+    with np.errstate(all="ignore"):  # an overflow: null with not_finite (.finite)
+        return result, ev.model.pass_ruts(ev.values, ev.segments)[0]
 
 
 class RutCurves(NamedTuple):

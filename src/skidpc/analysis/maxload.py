@@ -234,6 +234,11 @@ def _reason(binding: Any, j: int | None) -> tuple[int | None, str | None]:
 
 def max_load(sc: Scenario) -> MaxLoad:
     """The C-3 maximum load of a US scenario (US units), with each segment's own."""
+    with np.errstate(all="ignore"):  # an overflow: null with not_finite (.finite)
+        return _max_load(sc)
+
+
+def _max_load(sc: Scenario) -> MaxLoad:
     us = require_us(sc, "max_load")
     limits = Limits.of(us)
     weight = float(us.vehicle.weight)

@@ -182,7 +182,15 @@ def summarize(values: ScenarioValues, travel_time: FloatArray) -> dict[str, Floa
 
 
 def evaluate(values: ScenarioValues) -> Evaluation:
-    """Run the scenario's machine model over its profile for every variant of ``values``."""
+    """Run the scenario's machine model over its profile for every variant of ``values``.
+
+    NumPy's floating-point warnings are silenced: a number that overflows becomes null
+    with a ``not_finite`` diagnostic in the result (:mod:`.finite`)."""
+    with np.errstate(all="ignore"):
+        return _evaluate(values)
+
+
+def _evaluate(values: ScenarioValues) -> Evaluation:
     sc = values.scenario
     model = machine_model(sc)
     S = len(sc.segment)
@@ -279,7 +287,8 @@ def _required_trips_warnings(ev: Evaluation, v: int) -> list[Diagnostic]:
 def result_of(ev: Evaluation, v: int = 0) -> RunResult:
     """Variant ``v`` of an evaluation as the typed result (US units): :func:`_result_of`
     with every number finite, or null with a ``not_finite`` warning (:mod:`.finite`)."""
-    return finite_result(_result_of(ev, v))
+    with np.errstate(all="ignore"):
+        return finite_result(_result_of(ev, v))
 
 
 def _result_of(ev: Evaluation, v: int) -> RunResult:

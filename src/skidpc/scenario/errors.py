@@ -168,6 +168,23 @@ def _allowed_fields(raw: Mapping[str, Any], loc: tuple[int | str, ...]) -> list[
     return sorted(model.model_fields) if model else []
 
 
+#: A table's own rules (model validators) whose line names a field of the table rather
+#: than the table: (the message's start, the field).
+_VALIDATOR_FIELDS = (
+    ("gear ", "gears"),
+    ("a rigid track needs track_rollers", "track_rollers"),
+    ("a flexible track needs road_wheels", "road_wheels"),
+)
+
+
+def _validator_path(path: str, msg: str) -> str:
+    if path == "vehicle":
+        for start, name in _VALIDATOR_FIELDS:
+            if msg.startswith(start):
+                return f"vehicle.{name}"
+    return path
+
+
 def describe_error(err: Mapping[str, Any], raw: Mapping[str, Any]) -> str:
     loc = _clean_loc(tuple(err["loc"]))
     path = format_path(loc)
@@ -214,6 +231,7 @@ def describe_error(err: Mapping[str, Any], raw: Mapping[str, Any]) -> str:
         msg = msg[len("Value error, ") :]
     if not path:
         return msg
+    path = _validator_path(path, msg)
     if etype.endswith("_type") or etype.endswith("_parsing"):
         msg = f"wrong type ({type(value).__name__}); {msg[0].lower()}{msg[1:]}"
     return f"{path}{given}: {msg}"

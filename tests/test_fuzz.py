@@ -1,0 +1,171 @@
+"""Hostile and extreme input (issue 15): a seeded subset of the fuzz harness
+(``benchmarks/fuzz.py``), and the rules it found, one test each."""
+
+from __future__ import annotations
+
+import copy
+import importlib.util
+import json
+import math
+import sys
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+import skidpc
+from skidpc.scenario import ScenarioError, read_raw
+from skidpc.scenario.errors import MAX_ECHO, MAX_PROBLEMS
+
+from .conftest import EXAMPLES
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _fuzz_module() -> Any:
+    spec = importlib.util.spec_from_file_location("skidpc_fuzz", ROOT / "benchmarks" / "fuzz.py")
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    sys.modules["skidpc_fuzz"] = module
+    spec.loader.exec_module(module)
+    return module
+
+
+fuzz = _fuzz_module()
+
+
+def raw(name: str = "cable_skidder.toml") -> dict[str, Any]:
+    return copy.deepcopy(read_raw(EXAMPLES / name))
+
+
+def problems(data: dict[str, Any]) -> list[str]:
+    with pytest.raises(ScenarioError) as err:
+        skidpc.load(data)
+    return err.value.problems
+
+
+def test_seeded_fuzz_subset() -> None:
+    """1,500 cases of every kind of mutation and generated scenario: no failure."""
+    report = fuzz.fuzz(1500, seed=15, budget=10.0)
+    assert report["failures"] == {}, json.dumps(report["failures"], indent=2, ensure_ascii=True)
+    outcomes = report["outcomes"]
+    assert outcomes.get("exception", 0) == 0 and outcomes.get("timeout", 0) == 0
+    assert outcomes["refused"] > 0 and outcomes["ran"] > 0 and outcomes["ran_error"] > 0
+
+
+def test_harness_sees_a_bad_refusal() -> None:
+    """The harness's own checks: a line without a path, a line naming another field."""
+    assert fuzz.check_refusal(["no path here!"], "zero", ("vehicle", "weight"))
+    line = "operation.turn_weight = 0: too small"
+    assert fuzz.check_refusal([line], "zero", ("vehicle", "weight")) == (
+        "refusal_names_another_field"
+    )
+    assert fuzz.check_refusal([line], "zero", ("operation", "turn_weight")) is None
+
+
+def test_long_value_echoed_at_most_100_characters() -> None:
+    data = raw()
+    data["vehicle"]["weight"] = "x" * 200_000
+    (line,) = problems(data)
+    assert line.startswith("vehicle.weight = 'xxx") and "…" in line
+    assert len(line) < MAX_ECHO + 120
+
+
+def test_huge_integer_refused_as_out_of_range() -> None:
+    for value in (10**400, 10**5000, 2**64):
+        data = raw()
+        data["vehicle"]["weight"] = value
+        (line,) = problems(data)
+        assert line.startswith("vehicle.weight = ") and "out of range" in line
+        assert len(line) < 300
+
+
+def test_report_capped_with_the_count() -> None:
+    data = raw()
+    data["segment"] = [{"distance": -1, "slope": 500, "cone_index": -1}] * 100
+    err = pytest.raises(ScenarioError, skidpc.load, data).value
+    assert len(err.problems) == MAX_PROBLEMS + 1
+    assert err.problems[-1] == f"… and {err.count - MAX_PROBLEMS} more problems"
+    assert err.count >= 300
+    assert f"({err.count} problems)" in err.report()
+
+
+def test_lone_surrogate_refused_with_the_path() -> None:
+    data = raw()
+    data["title"] = "trail \ud800"
+    (line,) = problems(data)
+    assert line.startswith("title = ") and "Unicode" in line
+    line.encode("utf-8")
+    data = raw()
+    data["vehicle"]["\udfff"] = 1
+    (line,) = problems(data)
+    assert line.startswith("vehicle: ") and "Unicode" in line
+
+
+def test_valid_unicode_title_encodes() -> None:
+    data = raw()
+    data["title"] = "Sägewerk 伐木 🌲"
+    result = skidpc.run(skidpc.load(data))
+    assert json.loads(result.to_json().encode("utf-8"))["title"] == data["title"]
+
+
+def test_deep_nesting_refused_with_the_path() -> None:
+    data = raw()
+    value: Any = 1
+    for _ in range(100_000):
+        value = [value]
+    data["operation"]["turn_weight"] = value
+    (line,) = problems(data)
+    assert line.startswith("operation.turn_weight[1]") and "nested too deeply" in line
+
+
+def test_turn_weight_zero_cost_null_with_reason() -> None:
+    data = raw()
+    data["operation"]["turn_weight"] = 0
+    result = skidpc.run(skidpc.load(data))
+    summary = result.to_dict()["summary"]
+    assert summary["production_mbf_per_hour"] == 0 and summary["cost_per_mbf"] is None
+    notes = [d for d in result.diagnostics if d.code == "cost_undefined"]
+    assert {d.severity for d in notes} == {"info"} and len(notes) == 2
+    assert "turn weight is 0" in notes[0].message
+
+
+def test_overflow_is_null_with_not_finite() -> None:
+    data = raw()
+    data["operation"]["weight_per_mbf"] = 5e-324  # valid (> 0), production overflows
+    result = skidpc.run(skidpc.load(data))
+    assert result.summary is not None and result.summary.production_mbf_per_hour is None
+    (note,) = [d for d in result.diagnostics if d.code == "not_finite"]
+    assert "production_mbf_per_hour" in note.message and note.severity == "warning"
+    json.loads(result.to_json())
+
+
+def _finite_numbers(data: Any) -> bool:
+    if isinstance(data, float):
+        return math.isfinite(data)
+    if isinstance(data, dict):
+        return all(_finite_numbers(v) for v in data.values())
+    if isinstance(data, list):
+        return all(_finite_numbers(v) for v in data)
+    return True
+
+
+@pytest.mark.parametrize("name", ["cable_skidder_si.toml", "forwarder.toml"])
+def test_si_valid_runs_after_conversion(name: str) -> None:
+    """Nothing valid in SI fails once converted: tiny and large values that load also run
+    (an SI value that is invalid in US units is refused at load, naming the field)."""
+    base = raw(name)
+    for scale in (1e-6, 1e-3, 0.5, 2.0, 50.0):
+        data = copy.deepcopy(base)
+        data["segment"][0]["distance"] = base["segment"][0]["distance"] * scale
+        data["vehicle"]["tires"]["rim_diameter"] = data["vehicle"]["tires"]["diameter"] * (
+            1 - 1e-16 * scale
+        )
+        try:
+            sc = skidpc.load(data)
+        except ScenarioError as exc:
+            assert all(p.split(" ")[0].startswith(("segment", "vehicle")) for p in exc.problems)
+            continue
+        result = skidpc.run(sc)
+        assert _finite_numbers(result.model_dump())
+        skidpc.run(sc, "us")
