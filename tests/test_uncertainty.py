@@ -528,3 +528,28 @@ def test_sensitivity_command(tmp_path: Path) -> None:
     assert got["method"] == "oat" and got["inputs"][0]["input"] == "operation.turn_weight"
     bad = runner.invoke(app, ["sensitivity", str(path), "--output", "speed"])
     assert bad.exit_code == 2 and "unknown quantity" in bad.output
+
+
+def test_progress_is_reported_per_chunk() -> None:
+    calls: list[tuple[int, int]] = []
+    monte_carlo(
+        _forwarder_cone(60.0, 15.0),
+        450,
+        seed=1,
+        chunk=200,
+        progress=lambda d, n: calls.append((d, n)),
+    )
+    assert calls == [(200, 450), (400, 450), (450, 450)]  # 450 draws in chunks of 200
+
+
+def test_mc_loads_neither_matplotlib_nor_openpyxl_without_plot_or_workbook(tmp_path: Path) -> None:
+    from .test_startup import loaded_after
+
+    data = example("forwarder.toml")
+    data["segment"][2]["cone_index"] = {"dist": "normal", "mean": 60, "sd": 15}
+    path = write(tmp_path, data)
+    loaded = loaded_after(["mc", str(path), "--draws", "100"])
+    assert loaded & {"matplotlib", "openpyxl", "fastapi", "SALib"} == set()
+    assert "scipy" in loaded  # the inverse CDFs
+    loaded = loaded_after(["sensitivity", str(path), "--method", "oat"])
+    assert loaded & {"matplotlib", "openpyxl", "SALib"} == set()
