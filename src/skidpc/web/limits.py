@@ -22,16 +22,14 @@ import os
 import threading
 from collections.abc import Callable, Sequence
 from concurrent.futures.process import BrokenProcessPool
-from pathlib import Path
 from typing import Any, TypeVar
 
+from ..scenario.schema import MAX_SEGMENTS
 from .middleware import ScenarioProblemError
 
 T = TypeVar("T")
 
-#: Segments of one scenario (the schema's ``segment`` max_length; a longer list is
-#: refused before validation).
-MAX_SEGMENTS = 10_000
+__all__ = ["MAX_SEGMENTS", "Analyses", "capped", "check_budget", "check_raw_size"]
 #: Segment runs of one request: segments x machines (compare) x draws (Monte Carlo,
 #: batch rows). A run of 10,000 segments takes about 0.5 s; a comparison of 8 machines
 #: on 2,500 segments about 4 s.
@@ -52,6 +50,8 @@ MAX_WORKBOOK_CELLS = 150_000
 ANALYSIS_SECONDS = 30.0
 #: Worker processes (each computes one request at a time).
 WORKERS = 2
+#: How much lower the workers' CPU priority is than the server's (``nice``).
+WORKER_NICENESS = 10
 #: Requests waiting for a worker beyond which a new one is answered 503.
 MAX_QUEUED = 16
 #: Problems listed in one refusal; the rest are counted ("... and N more").
@@ -153,7 +153,9 @@ def check_budget(
 
 # ---------------------------------------------------------------------------- workers
 def _start_worker(init: Callable[..., None] | None, args: tuple[Any, ...]) -> None:
-    """A worker process's start: one BLAS thread (the workers are the parallelism)."""
+    """A worker process's start: one BLAS thread (the workers are the parallelism) and a
+    lower priority than the server's event loop, which then answers at once."""
+    os.nice(WORKER_NICENESS)
     for name in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
         os.environ[name] = "1"
     if init is not None:
@@ -248,6 +250,7 @@ class Analyses:
                 "Analysis took too long",
             ) from None
         except BrokenProcessPool:
+            self._kill(pool)  # a worker died (killed, out of memory): start afresh
             raise ScenarioProblemError(
                 ["the analysis was interrupted (a worker was stopped); retry"],
                 503,
@@ -255,8 +258,3 @@ class Analyses:
             ) from None
         finally:
             self.pending -= 1
-
-
-def worker_catalog(catalog: list[Path] | None) -> tuple[Any, ...]:
-    """The initializer arguments of a worker: the user catalogue folders."""
-    return (catalog,)
