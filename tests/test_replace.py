@@ -167,15 +167,16 @@ def test_model_copy_validates(skidder: Scenario) -> None:
 def test_si_value_invalid_in_us_units_is_a_scenario_error() -> None:
     si = load_scenario(EXAMPLES / "cable_skidder_si.toml")
     with pytest.raises(ScenarioError) as err:
-        si.replace({"vehicle.weight": 1e308})  # valid in kg, overflows in lb
-    assert err.value.problems == [
-        "vehicle.weight = inf: must be a finite number (not NaN or infinity) "
-        "(once converted to US units)"
-    ]
+        si.replace({"vehicle.weight": 300_000})  # within 500,000 kg, not 500,000 lb
+    [line] = err.value.problems
+    assert line.startswith("vehicle.weight = 661386.")
+    assert line.endswith(
+        ": Input should be less than or equal to 500000 (once converted to US units)"
+    )
     bad = Scenario.model_validate(
         {
             **si.model_dump(exclude_none=True),
-            "vehicle": {**si.vehicle.model_dump(), "weight": 1e308},
+            "vehicle": {**si.vehicle.model_dump(), "weight": 300_000},
         }
     )
     with pytest.raises(ScenarioError, match=r"vehicle\.weight"):
