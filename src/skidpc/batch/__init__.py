@@ -127,8 +127,39 @@ def _cell(value: Any) -> Any:
     return value
 
 
-def _cells(table: pd.DataFrame, column: str) -> list[Any]:
-    return [_cell(v) for v in table[column].tolist()]
+def _numeric(column: pd.Series) -> bool:
+    """A column of numbers or booleans only (no cell to read as text)."""
+    return column.dtype.kind in "biuf"
+
+
+@dataclass(frozen=True)
+class _Cells:
+    """One column's cells: which rows give a swept value, and each row's fixed text value
+    (None where there is none; ``fixed`` is None for a numeric column, which has none)."""
+
+    given: npt.NDArray[np.bool_]
+    fixed: list[Any] | None
+
+    @staticmethod
+    def of(path: str, column: pd.Series) -> _Cells:
+        if _numeric(column):
+            return _Cells(np.asarray(column.notna().to_numpy(), dtype=bool), None)
+        cells = [_cell(v) for v in column.tolist()]
+        fixed = [c if _fixed(path, c) else None for c in cells]
+        given = [c is not None and f is None for c, f in zip(cells, fixed, strict=True)]
+        return _Cells(np.asarray(given, dtype=bool), fixed)
+
+
+def column_values(column: pd.Series, rows: npt.NDArray[np.intp]) -> npt.NDArray[Any]:
+    """The cells of ``rows`` (all given) as the array a sweep takes: bool, int (every
+    value whole), float or text."""
+    if not _numeric(column):
+        return _values([_cell(v) for v in column.to_numpy()[rows]])
+    x = column.to_numpy()[rows]
+    whole = x.dtype.kind == "f" and x.size and np.all(np.isfinite(x))
+    if whole and np.all((x == np.round(x)) & (np.abs(x) < 2.0**53)):
+        return x.astype(np.int64)  # whole numbers, as typed (a CSV column with blanks)
+    return x
 
 
 def _fixed(path: str, value: Any) -> bool:
@@ -237,6 +268,17 @@ def _text(value: Any) -> str | None:
     return str(int(value)) if isinstance(value, float) and value.is_integer() else str(value)
 
 
+def _names(table: pd.DataFrame, column: str) -> list[str | None]:
+    """Each row's scenario file or preset name (None where empty or absent)."""
+    import pandas as pd
+
+    if column not in table.columns:
+        return [None] * len(table)
+    codes, uniques = pd.factorize(table[column], use_na_sentinel=True)
+    names = [_text(v) for v in uniques]
+    return [None if c < 0 else names[c] for c in codes.tolist()]
+
+
 def plan(
     table: pd.DataFrame,
     base: Any,
@@ -249,15 +291,20 @@ def plan(
     if SCENARIO not in table.columns and base is None:
         raise TableError(["no scenario: give a 'scenario' column or a base scenario"])
     n = len(table)
-    sources = [_text(v) for v in table[SCENARIO]] if SCENARIO in table.columns else [None] * n
-    presets = [_text(v) for v in table[PRESET]] if PRESET in table.columns else [None] * n
-    cells = {p: _cells(table, p) for p in paths}
+    sources = _names(table, SCENARIO)
+    presets = _names(table, PRESET)
+    cells = {p: _Cells.of(p, table[p]) for p in paths}
+    texts = {p: c.fixed for p, c in cells.items() if c.fixed is not None}
+    given = np.zeros((n, len(paths)), dtype=bool)
+    for j, c in enumerate(cells.values()):
+        given[:, j] = c.given
+    pattern = np.unique(given, axis=0, return_inverse=True)[1].reshape(-1).tolist()
     bases = _Bases(base, root, resolver)
     groups: list[Group] = []
     index: dict[tuple[Any, ...], int] = {}
-    patterns: dict[tuple[int, tuple[str, ...]], list[int]] = {}
+    patterns: dict[tuple[int, Any], list[int]] = {}
     for i in range(n):
-        fixed = tuple((p, c[i]) for p, c in cells.items() if _fixed(p, c[i]))
+        fixed = tuple((p, f[i]) for p, f in texts.items() if f[i] is not None)
         key = (sources[i], presets[i], fixed)
         if key not in index:
             index[key] = len(groups)
@@ -268,15 +315,15 @@ def plan(
                 groups.append(Group(None, _refusal_text(exc)))
         g = index[key]
         groups[g].positions.append(i)
-        given = tuple(p for p, c in cells.items() if c[i] is not None and not _fixed(p, c[i]))
-        patterns.setdefault((g, given), []).append(i)
+        patterns.setdefault((g, pattern[i]), []).append(i)
     parts = []
-    for (g, given), rows in patterns.items():
+    for (g, _), rows in patterns.items():
         if groups[g].base is None:
             continue
+        columns = tuple(p for j, p in enumerate(paths) if given[rows[0], j])
         for start in range(0, len(rows), partition_rows):
             chunk = np.asarray(rows[start : start + partition_rows], dtype=np.intp)
-            parts.append(Part(g, given, chunk))
+            parts.append(Part(g, columns, chunk))
     return groups, parts
 
 
@@ -360,7 +407,7 @@ def _refused(n: int, units: str | None, message: str) -> pd.DataFrame:
 def evaluate_part(table: pd.DataFrame, part: Part, group: Group, options: Options) -> pd.DataFrame:
     """The result columns of one part's rows (in the part's order)."""
     rows = part.positions
-    variations = {p: _values([_cell(v) for v in table[p].to_numpy()[rows]]) for p in part.columns}
+    variations = {p: column_values(table[p], rows) for p in part.columns}
     return _evaluate(group, variations, rows.size, options)
 
 
