@@ -333,6 +333,9 @@ def run_case(raw: Any, kind: str | None, loc: Loc | None, budget: float) -> tupl
                 return "refused", check_refusal(exc.problems, kind, loc)
             result, curves, _ = rut_curves(sc)
         outcome = "ran" if result.ok else "ran_error"
+        nulled = sorted({d.code for d in result.diagnostics} & {"not_finite", "cost_undefined"})
+        if nulled:  # a result with nulls and their reasons: counted apart, not a failure
+            outcome += "+" + "+".join(nulled)
         if seen:  # a warning on the terminal (an error under python -W error)
             w = seen[0]
             return outcome, f"warning:{w.category.__name__}:{Path(w.filename).name}:{w.lineno}"
@@ -383,6 +386,11 @@ def _worker(args: tuple[int, int, int, float]) -> dict[str, Any]:
             continue
         outcome, failure = run_case(raw, kind, loc, budget)
         outcomes[outcome] += 1
+        if "+not_finite" in outcome:  # where the equations overflow: examples to read
+            key = "note:not_finite:" + ("generated" if kind is None else str(kind))
+            if key not in failures or len(text) < failures[key][0]:
+                failures[key] = (len(text), text)
+            failures[key + "#count"] = (failures.get(key + "#count", (0, ""))[0] + 1, "")
         if failure is not None:
             outcomes["failures"] += 1
             size = len(text)
@@ -418,7 +426,14 @@ def fuzz(n: int, seed: int, budget: float = 10.0, workers: int = 1) -> dict[str,
                 entry.update(example=text, size=size)
     for entry in merged.values():
         del entry["size"]
-    return {"cases": n, "seed": seed, "outcomes": dict(outcomes), "failures": merged}
+    notes = {k: merged.pop(k) for k in [k for k in merged if k.startswith("note:")]}
+    return {
+        "cases": n,
+        "seed": seed,
+        "outcomes": dict(outcomes),
+        "failures": merged,
+        "notes": notes,
+    }
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -435,6 +450,8 @@ def main(argv: list[str] | None = None) -> int:
     print(f"{report['cases']} cases, seed {report['seed']}, {report['seconds']} s")
     for outcome, count in sorted(report["outcomes"].items()):
         print(f"  {outcome:12s} {count}")
+    for key, entry in sorted(report["notes"].items()):
+        print(f"  {key} {entry['count']}, e.g. {entry['example']}")
     print(f"distinct failures: {len(report['failures'])}")
     for key, entry in sorted(report["failures"].items(), key=lambda kv: -kv[1]["count"]):
         print(f"  {entry['count']:6d}  {key}\n          e.g. {entry['example']}")

@@ -98,7 +98,7 @@ def _rigid_log(sc: Scenario) -> str | None:
     if not rules.rigid_log_rests(H, l3, g):
         return (
             f"operation.log_length = {op.log_length!r}: with the rigid log model, "
-            f"log_length - hold_distance ({shown(l3 - g)}) must exceed the hold point's "
+            f"log_length - operation.hold_distance ({shown(l3 - g)}) must exceed the hold point's "
             f"height H (vehicle.hitch_height = {v.hitch_height!r}, {shown(H)}); the log would hang "
             'free: use suspension = "full"'
         )
