@@ -33,6 +33,7 @@ from ..scenario import Scenario, ScenarioError, read_raw
 from ..scenario.distributions import Distributions
 from ..scenario.paths import parse_path
 from ..uncertainty import UncertainScenario, load_uncertain
+from .cells import Cells, column_values, is_missing, name_of
 from .files import OUTPUT_SUFFIXES, TABLE_SUFFIXES, TableError, read_table, write_table
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -62,8 +63,6 @@ PARTITION_ROWS = 2_500
 PARTITION_ROWS_SEARCH = 20
 #: Columns added by ``max_load=True`` (extensions.md C-3, in the row's units).
 MAX_LOAD_COLUMNS = ("max_load", "max_load_binding", "max_load_segment")
-#: Text fields a sweep varies; any other text value is part of the row's base.
-_SWEPT_TEXT = {"soil", "traffic"}
 _RESULT_COLUMNS = ("units", "ok", "error_code", "error_segment", "error_message")
 
 Progress = Callable[[int], None]
@@ -90,81 +89,6 @@ def field_columns(table: pd.DataFrame) -> list[str]:
     if problems:
         raise TableError(problems)
     return paths
-
-
-def _missing(value: Any) -> bool:
-    return value is None or (isinstance(value, float) and math.isnan(value)) or value is np.nan
-
-
-def _cell(value: Any) -> Any:
-    """A cell as the scenario takes it: None when empty, a number or a boolean when it reads
-    as one (CSV cells of a column with a text value are text), else the text."""
-    if isinstance(value, np.generic):
-        value = value.item()
-    if _missing(value):
-        return None
-    if isinstance(value, float) and value.is_integer() and abs(value) < 2.0**53:
-        return int(value)  # a whole number in a column pandas read as float (empty cells)
-    if isinstance(value, str):
-        text = value.strip()
-        if text == "":
-            return None
-        if text.lower() in ("true", "false"):
-            return text.lower() == "true"
-        for number in (int, float):
-            try:
-                return number(text)
-            except ValueError:
-                pass
-        return text
-    try:
-        import pandas as pd
-
-        if value is pd.NA:
-            return None
-    except ImportError:  # pragma: no cover - pandas is a dependency
-        pass
-    return value
-
-
-def _numeric(column: pd.Series) -> bool:
-    """A column of numbers or booleans only (no cell to read as text)."""
-    return column.dtype.kind in "biuf"
-
-
-@dataclass(frozen=True)
-class _Cells:
-    """One column's cells: which rows give a swept value, and each row's fixed text value
-    (None where there is none; ``fixed`` is None for a numeric column, which has none)."""
-
-    given: npt.NDArray[np.bool_]
-    fixed: list[Any] | None
-
-    @staticmethod
-    def of(path: str, column: pd.Series) -> _Cells:
-        if _numeric(column):
-            return _Cells(np.asarray(column.notna().to_numpy(), dtype=bool), None)
-        cells = [_cell(v) for v in column.tolist()]
-        fixed = [c if _fixed(path, c) else None for c in cells]
-        given = [c is not None and f is None for c, f in zip(cells, fixed, strict=True)]
-        return _Cells(np.asarray(given, dtype=bool), fixed)
-
-
-def column_values(column: pd.Series, rows: npt.NDArray[np.intp]) -> npt.NDArray[Any]:
-    """The cells of ``rows`` (all given) as the array a sweep takes: bool, int (every
-    value whole), float or text."""
-    if not _numeric(column):
-        return _values([_cell(v) for v in column.to_numpy()[rows]])
-    x = column.to_numpy()[rows]
-    whole = x.dtype.kind == "f" and x.size and np.all(np.isfinite(x))
-    if whole and np.all((x == np.round(x)) & (np.abs(x) < 2.0**53)):
-        return x.astype(np.int64)  # whole numbers, as typed (a CSV column with blanks)
-    return x
-
-
-def _fixed(path: str, value: Any) -> bool:
-    """A text value that is not swept (it changes the base: suspension, traction model…)."""
-    return isinstance(value, str) and parse_path(path).field not in _SWEPT_TEXT
 
 
 # --------------------------------------------------------------------------- plan
@@ -261,13 +185,6 @@ class _Bases:
         return UncertainScenario(unc.scenario.replace(dict(fixed)), unc.distributions)
 
 
-def _text(value: Any) -> str | None:
-    value = _cell(value)
-    if value is None:
-        return None
-    return str(int(value)) if isinstance(value, float) and value.is_integer() else str(value)
-
-
 def _names(table: pd.DataFrame, column: str) -> list[str | None]:
     """Each row's scenario file or preset name (None where empty or absent)."""
     import pandas as pd
@@ -275,7 +192,7 @@ def _names(table: pd.DataFrame, column: str) -> list[str | None]:
     if column not in table.columns:
         return [None] * len(table)
     codes, uniques = pd.factorize(table[column], use_na_sentinel=True)
-    names = [_text(v) for v in uniques]
+    names = [name_of(v) for v in uniques]
     return [None if c < 0 else names[c] for c in codes.tolist()]
 
 
@@ -293,7 +210,7 @@ def plan(
     n = len(table)
     sources = _names(table, SCENARIO)
     presets = _names(table, PRESET)
-    cells = {p: _Cells.of(p, table[p]) for p in paths}
+    cells = {p: Cells.of(p, table[p]) for p in paths}
     texts = {p: c.fixed for p, c in cells.items() if c.fixed is not None}
     given = np.zeros((n, len(paths)), dtype=bool)
     for j, c in enumerate(cells.values()):
@@ -334,20 +251,6 @@ def _refusal_text(exc: ScenarioError) -> str:
 
 
 # --------------------------------------------------------------------------- evaluation
-def _values(cells: list[Any]) -> npt.NDArray[Any]:
-    """A part's cells of one column as the array a sweep takes (bool, int, float or text)."""
-    numbers = [c for c in cells if isinstance(c, int | float) and not isinstance(c, bool)]
-    try:
-        if all(isinstance(c, bool) for c in cells):
-            return np.asarray(cells, dtype=bool)
-        if len(numbers) == len(cells):
-            integral = all(isinstance(c, int) for c in cells)
-            return np.asarray(cells, dtype=np.int64 if integral else float)
-    except OverflowError:  # an integer beyond int64: the loader words the refusal
-        pass
-    return np.asarray(cells, dtype=object)
-
-
 def _evaluate(
     group: Group, variations: dict[str, npt.NDArray[Any]], n: int, options: Options
 ) -> pd.DataFrame:
@@ -478,7 +381,7 @@ def run_batch(
     results = _assemble(pieces, n, options)
     messages = results["error_message"].to_numpy(dtype=object)
     results["error_message"] = [
-        None if _missing(m) else f"row {k}: {m}" for k, m in zip(numbers, messages, strict=True)
+        None if is_missing(m) else f"row {k}: {m}" for k, m in zip(numbers, messages, strict=True)
     ]
     inputs = table.reset_index(drop=True)
     return pd.concat([pd.DataFrame({"row": numbers.astype(np.int64)}), inputs, results], axis=1)
@@ -534,7 +437,7 @@ def _on_dask(
         frame = done.drop(columns=["row", *part.columns]).reset_index(drop=True)
         # the worker numbered the messages; run_batch numbers them once, for every row
         frame["error_message"] = [
-            None if _missing(m) else m.split(": ", 1)[1] for m in frame["error_message"]
+            None if is_missing(m) else m.split(": ", 1)[1] for m in frame["error_message"]
         ]
         pieces.append(_placed(frame, part.positions))
         tick(part.positions.size)
@@ -564,5 +467,5 @@ def _assemble(pieces: list[pd.DataFrame], n: int, options: Options) -> pd.DataFr
         frame[name] = frame[name].astype(float)
     text = ["units", "error_code", "error_message", *(["max_load_binding"] if extra else [])]
     for name in text:
-        frame[name] = np.asarray([None if _missing(v) else v for v in frame[name]], dtype=object)
+        frame[name] = np.asarray([None if is_missing(v) else v for v in frame[name]], dtype=object)
     return frame.reset_index(drop=True)
