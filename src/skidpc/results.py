@@ -11,7 +11,13 @@ import json
 import math
 from typing import Any, ClassVar, Literal, NamedTuple, Self
 
-from pydantic import BaseModel, ConfigDict, PrivateAttr
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    PrivateAttr,
+    SerializerFunctionWrapHandler,
+    model_serializer,
+)
 
 from .units import INPUT_UNITS, OUTPUT_UNITS, UnitSystem, input_from_us, label, output_factor
 
@@ -200,6 +206,16 @@ class Summary(Quantities):
     production_m3_per_hour: float | None = None
     cost_per_m3: float | None = None
 
+    @model_serializer(mode="wrap")
+    def _without_absent_m3(self, handler: SerializerFunctionWrapHandler) -> dict[str, Any]:
+        """The m³ keys only when the scenario gives weight_per_m3, so that a scenario
+        without it dumps exactly the contract's summary."""
+        data: dict[str, Any] = handler(self)
+        if self.production_m3_per_hour is None:
+            data.pop("production_m3_per_hour", None)
+            data.pop("cost_per_m3", None)
+        return data
+
 
 class RutResult(Quantities):
     UNITS: ClassVar[dict[str, str]] = {"end_rut_depth": "machine_length"}
@@ -281,9 +297,6 @@ class RunResult(BaseModel):
         data = self.model_dump(mode="python")
         if data["max_load"] is None:  # the key exists only when the search was asked for
             del data["max_load"]
-        for summary in (data["summary"], (data.get("max_load") or {}).get("summary")):
-            if summary is not None and summary["production_m3_per_hour"] is None:
-                del summary["production_m3_per_hour"], summary["cost_per_m3"]
         return finite_json(data)
 
     def to_json(self, indent: int | None = 2) -> str:
