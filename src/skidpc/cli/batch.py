@@ -103,6 +103,8 @@ def write_atomic(frame: pd.DataFrame, output: Path) -> None:
         os.replace(temporary, output)
     except OSError as exc:
         raise fail_invalid(f"{output}: cannot write ({exc.strerror or exc})") from None
+    except ValueError as exc:  # e.g. more rows than a worksheet holds
+        raise fail_invalid(f"{output}: cannot write ({exc})") from None
     finally:
         temporary.unlink(missing_ok=True)
 
