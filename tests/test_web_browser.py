@@ -162,7 +162,12 @@ def _report_plugin(request: pytest.FixtureRequest) -> Iterator[None]:
 @pytest.fixture
 def page(browser: Any, base_url: str, request: pytest.FixtureRequest, tmp_path: Path) -> Any:
     """A fresh page (empty localStorage) with the app loaded and ready."""
-    context = browser.new_context(accept_downloads=True, viewport={"width": 1280, "height": 900})
+    # bypass_csp: Playwright evaluates wait_for_function's string predicates with eval,
+    # which the page's Content-Security-Policy forbids (test_the_page_runs_under_its_csp
+    # runs the page with its policy)
+    context = browser.new_context(
+        accept_downloads=True, viewport={"width": 1280, "height": 900}, bypass_csp=True
+    )
     pg = context.new_page()
     errors: list[str] = []
     pg.on("pageerror", lambda exc: errors.append(str(exc)))
@@ -208,6 +213,31 @@ def grid_cell(page: Any, quantity: str, segment: int) -> str:
 
 
 # ---------------------------------------------------------------------------- tests
+def test_the_page_runs_under_its_csp(browser: Any, base_url: str) -> None:
+    """With its Content-Security-Policy in force (no inline script, assets from the
+    server): the page loads, runs the example and draws its charts, and the browser
+    reports no violation of the policy."""
+    context = browser.new_context(viewport={"width": 1280, "height": 900})
+    pg = context.new_page()
+    messages: list[str] = []
+    pg.on("console", lambda m: messages.append(m.text))
+    pg.on("pageerror", lambda exc: messages.append(str(exc)))
+    pg.add_init_script(
+        "window.__csp = []; document.addEventListener('securitypolicyviolation',"
+        " e => window.__csp.push(e.violatedDirective + ' ' + e.blockedURI));"
+    )
+    pg.goto(base_url + "/")
+    pg.wait_for_selector("body[data-ready='true']", timeout=30_000)
+    pg.wait_for_selector("#run:not([disabled])", timeout=15_000)
+    pg.click("#run")
+    pg.wait_for_selector("#results:not([hidden]) #grid tbody tr", timeout=30_000)
+    pg.wait_for_selector("#chart-rut .main-svg", timeout=30_000)
+    violations = pg.evaluate("() => window.__csp")
+    context.close()
+    assert violations == []
+    assert not [m for m in messages if "Content Security Policy" in m]
+
+
 def test_page_loads_the_example(page: Any) -> None:
     assert field(page, "title").input_value() == EXAMPLE["title"]
     assert field(page, "vehicle.kind").input_value() == "rubber_tired_skidder"
