@@ -64,12 +64,16 @@ def load(
 
     ``vehicle.preset`` is resolved by ``preset_resolver(name) -> dict`` (default: the
     built-in catalogue, :mod:`skidpc.catalogue`); the file's own fields override the
-    machine's. Raises :class:`~skidpc.scenario.ScenarioError` (with the field's path, the
+    machine's. Fields given as distributions take their central values
+    (``skidpc.load_uncertain`` keeps the distributions). Raises :class:`~skidpc.scenario.ScenarioError` (with the field's path, the
     value given and what is allowed) for anything invalid.
     """
     resolve = preset_resolver or _default_resolver()
     if isinstance(source, Mapping):
-        return validate_scenario(apply_preset(dict(source), resolve, "scenario"), "scenario")
+        from .scenario.distributions import split_distributions
+
+        raw, _ = split_distributions(apply_preset(dict(source), resolve, "scenario"), "scenario")
+        return validate_scenario(raw, "scenario")  # distributions at their central values
     return load_scenario(source, resolve)
 
 
