@@ -437,7 +437,7 @@ def test_app_functions_are_short() -> None:
     import ast
     from importlib import resources
 
-    for name in ("app.py", "render.py", "middleware.py"):
+    for name in ("app.py", "render.py", "middleware.py", "limits.py"):
         text = (resources.files("skidpc.web") / name).read_text(encoding="utf-8")
         assert len(text.splitlines()) <= 600, name
         for node in ast.walk(ast.parse(text)):
@@ -445,3 +445,202 @@ def test_app_functions_are_short() -> None:
                 assert node.end_lineno is not None
                 length = node.end_lineno - node.lineno + 1
                 assert length <= 80, f"{name}: {node.name} has {length} lines"
+
+
+# ---------------------------------------------------------------------------- safety (issue 15)
+def test_only_loopback_hosts_are_answered(client: TestClient, scenario: dict[str, Any]) -> None:
+    for host in ("evil.example", "evil.example:8765", "127.0.0.2", "localhost.evil.example"):
+        r = client.post("/api/run", json=scenario, headers={"host": host})
+        assert r.status_code == 421, host
+        assert r.headers["content-type"] == "application/problem+json"
+    for host in ("localhost:8765", "127.0.0.1", "[::1]:8765", "LOCALHOST"):
+        assert client.get("/api/vehicles", headers={"host": host}).status_code == 200, host
+
+
+def test_the_host_given_to_serve_is_answered(scenario: dict[str, Any]) -> None:
+    from skidpc.web.middleware import allowed_hosts
+
+    app = create_app(hosts=allowed_hosts("192.168.1.20", ["skidpc.lan"]))
+    c = TestClient(app, base_url="http://192.168.1.20:8765")
+    assert c.get("/api/vehicles").status_code == 200
+    assert c.get("/api/vehicles", headers={"host": "skidpc.lan"}).status_code == 200
+    assert c.get("/api/vehicles", headers={"host": "evil.example"}).status_code == 421
+    assert allowed_hosts("0.0.0.0") == allowed_hosts()  # a wildcard adds no name
+
+
+def test_cross_origin_writes_are_refused(client: TestClient, scenario: dict[str, Any]) -> None:
+    for origin in ("http://evil.example", "null", "http://127.0.0.1:9999"):
+        r = client.post("/api/run", json=scenario, headers={"origin": origin})
+        assert r.status_code == 403, origin
+    r = client.post("/api/run", json=scenario, headers={"sec-fetch-site": "cross-site"})
+    assert r.status_code == 403
+    same = client.post("/api/run", json=scenario, headers={"origin": "http://127.0.0.1"})
+    assert same.status_code == 200
+    # reads are not writes: a cross-origin GET is answered (the browser keeps it from
+    # the other page without CORS headers)
+    assert client.get("/api/vehicles", headers={"origin": "http://evil.example"}).status_code == 200
+
+
+def test_text_plain_on_a_json_endpoint_is_415(client: TestClient, scenario: dict[str, Any]) -> None:
+    body = json.dumps(scenario).encode()
+    for kind in ("text/plain", "text/plain; charset=utf-8", "application/x-www-form-urlencoded"):
+        r = client.post("/api/run", content=body, headers={"content-type": kind})
+        assert r.status_code == 415, kind
+    r = client.post("/api/run", content=body, headers={"content-type": "application/json"})
+    assert r.status_code == 200
+    # the file endpoints take text
+    toml = client.post("/api/export/toml", json=scenario).content
+    r = client.post("/api/import/toml", content=toml, headers={"content-type": "text/plain"})
+    assert r.status_code == 200
+
+
+def test_security_headers(client: TestClient) -> None:
+    for path in ("/", "/api/vehicles", "/static/app.js", "/api/nope"):
+        h = client.get(path).headers
+        csp = h["content-security-policy"]
+        assert "default-src 'self'" in csp and "script-src 'self';" in csp, path
+        assert "unsafe-inline" not in csp.split("script-src")[1].split(";")[0]
+        assert h["x-content-type-options"] == "nosniff"
+        assert h["referrer-policy"] == "no-referrer"
+
+
+def test_the_page_has_no_inline_script_or_style(client: TestClient) -> None:
+    import re
+
+    html = client.get("/").text
+    assert not re.search(r"<script(?![^>]*\bsrc=)[^>]*>", html)
+    assert "<style" not in html and " style=" not in html
+    assert not re.search(r"\son[a-z]+=", html)
+
+
+def test_a_lone_surrogate_is_refused_with_its_path(
+    client: TestClient, scenario: dict[str, Any]
+) -> None:
+    body = json.dumps({**scenario, "title": "trail \ud800 3"}).encode()
+    assert b"\\ud800" in body
+    r = client.post("/api/run", content=body, headers={"content-type": "application/json"})
+    assert r.status_code == 422
+    assert r.json()["errors"] == ["title: text with a lone surrogate (not valid Unicode)"]
+    seg = json.dumps({**scenario, "segment": [{"soil": "\udc00"}]}).encode()
+    r = client.post("/api/validate", content=seg, headers={"content-type": "application/json"})
+    assert r.status_code == 422 and r.json()["errors"][0].startswith("segment[1].soil: ")
+    pair = json.dumps({**scenario, "title": "\U0001f332"}).encode()  # a pair: valid
+    r = client.post("/api/run", content=pair, headers={"content-type": "application/json"})
+    assert r.status_code == 200 and r.json()["title"] == "\U0001f332"
+
+
+def test_a_deeply_nested_body_is_a_problem(client: TestClient) -> None:
+    body = b"[" * 100_000 + b"]" * 100_000
+    r = client.post("/api/run", content=body, headers={"content-type": "application/json"})
+    assert 400 <= r.status_code < 500
+    assert r.headers["content-type"] == "application/problem+json"
+
+
+def test_an_unexpected_error_is_a_problem_logged_once(caplog: pytest.LogCaptureFixture) -> None:
+    import logging
+
+    app = create_app()
+
+    @app.get("/boom")
+    async def boom() -> None:
+        raise RuntimeError("secret detail")
+
+    c = TestClient(app, base_url="http://127.0.0.1", raise_server_exceptions=False)
+    with caplog.at_level(logging.INFO, logger="skidpc.web"):
+        r = c.get("/boom")
+    assert r.status_code == 500
+    assert r.headers["content-type"] == "application/problem+json"
+    assert "secret" not in r.text and "Traceback" not in r.text
+    records = [rec for rec in caplog.records if "/boom" in rec.getMessage()]
+    assert len(records) == 1 and records[0].exc_info is not None
+
+
+# ---------------------------------------------------------------------------- limits (issue 16)
+def _segments(scenario: dict[str, Any], n: int) -> dict[str, Any]:
+    segs = scenario["segment"]
+    return {**scenario, "segment": [dict(segs[i % len(segs)]) for i in range(n)]}
+
+
+def test_more_than_the_segment_limit_is_413_before_validation(
+    client: TestClient, scenario: dict[str, Any]
+) -> None:
+    from skidpc.web.limits import MAX_SEGMENTS
+
+    body = {**scenario, "segment": [{"distance": -1}] * (MAX_SEGMENTS + 1)}
+    r = client.post("/api/validate", json=body)
+    assert r.status_code == 413
+    assert r.json()["errors"] == [
+        "segment: 10,001 segments; a scenario has at most 10,000 segments"
+    ]
+
+
+def test_the_cli_refuses_more_than_the_segment_limit(scenario: dict[str, Any]) -> None:
+    with pytest.raises(skidpc.ScenarioError) as err:
+        validate_scenario(_segments(scenario, 10_001))
+    assert "segment" in err.value.problems[0] and "10000" in err.value.problems[0]
+
+
+def test_a_refusal_lists_at_most_50_problems(client: TestClient, scenario: dict[str, Any]) -> None:
+    body = {**scenario, "segment": [{**scenario["segment"][0], "cone_index": -1}] * 500}
+    r = client.post("/api/validate", json=body)
+    assert r.status_code == 422
+    errors = r.json()["errors"]
+    assert len(errors) == 51 and errors[0].startswith("segment[1].cone_index = -1")
+    assert errors[-1].startswith("… and ") and errors[-1].endswith(" more problems")
+
+
+def test_budgets_are_413_with_the_limit(client: TestClient, scenario: dict[str, Any]) -> None:
+    from skidpc.web import limits
+
+    rut = _segments(scenario, limits.MAX_RUT_VALUES // limits.ROUND_TRIPS + 1)
+    for path in ("/api/report", "/api/rut-curve"):
+        r = client.post(path, json=rut)
+        assert r.status_code == 413 and "1,000,000" in r.json()["detail"], path
+    r = client.post("/api/maxload", json=_segments(scenario, 1000))
+    assert r.status_code == 413 and "300,000" in r.json()["detail"]
+    r = client.post("/api/run", json={**_segments(scenario, 1000), "max_load": {}})
+    assert r.status_code == 413 and r.json()["detail"].startswith("max_load: ")
+    r = client.post("/api/export/xlsx", json={"scenario": _segments(scenario, 1000)})
+    assert r.status_code == 413 and "150,000" in r.json()["detail"]
+    presets = [m["name"] for m in client.get("/api/vehicles").json()][:8]
+    big = {"scenario": _segments(scenario, 2501), "presets": presets}
+    r = client.post("/api/compare", json=big)
+    assert r.status_code == 413
+    assert r.json()["detail"].startswith("8 machines x 2,501 segments = 20,008 segment runs")
+
+
+def test_the_budget_check(scenario: dict[str, Any]) -> None:
+    from skidpc.web.limits import check_budget
+    from skidpc.web.middleware import ScenarioProblemError
+
+    sc = validate_scenario(_segments(scenario, 5_000))
+    check_budget([sc])
+    check_budget([sc, sc, sc, sc])
+    with pytest.raises(ScenarioProblemError) as err:
+        check_budget([sc], draws=5)  # Monte Carlo draws count as runs
+    assert err.value.status == 413 and "5 draws x 5,000 segments" in err.value.problems[0]
+
+
+def test_a_request_past_the_time_limit_is_504_and_the_next_is_answered(
+    scenario: dict[str, Any],
+) -> None:
+    from skidpc.web.limits import Analyses
+    from skidpc.web.render import init_worker
+
+    pool = Analyses(init_worker, (None,), workers=1, seconds=0.5)
+    pool.start()
+    c = TestClient(create_app(analyses=pool), base_url="http://127.0.0.1")
+    slow = {**_segments(scenario, 400), "max_load": {}}  # the search takes over 0.5 s
+    r = c.post("/api/run", json=slow)
+    assert r.status_code == 504 and "0.5 s" in r.json()["detail"]
+    pool.seconds = 30.0
+    assert c.post("/api/run", json=scenario).status_code == 200
+    pool.close()
+
+
+def test_analyses_run_in_worker_processes(client: TestClient, scenario: dict[str, Any]) -> None:
+    import os
+
+    assert client.post("/api/run", json=scenario).status_code == 200
+    pids = client.app.state.analyses.pids()  # type: ignore[attr-defined]
+    assert pids and os.getpid() not in pids
