@@ -4,8 +4,10 @@ Starts ``skidpc serve`` on 127.0.0.1 and a free port in a subprocess, sends N re
 (default 1,000) of the bundled example (``skidpc/web/static/example.json``) from C
 concurrent clients (default 20), each on its own keep-alive connection, and prints the
 p50/p99 latency seen by the clients, the median server time of the app (its
-``Server-Timing: app;dur=`` header), the CPU time of the server and of this client, and
-the error count. Stops after ``--max-seconds`` whatever happens.
+``Server-Timing: app;dur=`` header), the CPU time of the server and of this client, the
+error count and the resident memory of the server with its worker processes (after the
+warm-up, the peak during the run and at its end: growth over the run would be a leak).
+Stops after ``--max-seconds`` whatever happens.
 
 The default client (``--client raw``) writes one pre-encoded HTTP/1.1 request per call
 on an asyncio stream and reads the response by its Content-Length: on a small machine the
@@ -20,12 +22,14 @@ from __future__ import annotations
 
 import argparse
 import asyncio
+import contextlib
 import json
 import os
 import socket
 import statistics
 import subprocess
 import sys
+import threading
 import time
 from collections.abc import Iterator
 from importlib import resources
@@ -152,12 +156,74 @@ async def drive(
 
 
 def cpu_seconds(pid: int) -> float:
-    """User + system CPU time of a process [s] (Linux ``/proc``; NaN elsewhere)."""
+    """User + system CPU time of a process and its running children, the analysis
+    workers [s] (Linux ``/proc``; NaN elsewhere)."""
     try:
-        fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
-        return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+        pids = [pid]
+        for task in Path(f"/proc/{pid}/task").iterdir():
+            pids += [int(c) for c in (task / "children").read_text().split()]
+        total = 0
+        for p in pids:
+            fields = Path(f"/proc/{p}/stat").read_text().rsplit(")", 1)[1].split()
+            total += int(fields[11]) + int(fields[12])
+        return total / os.sysconf("SC_CLK_TCK")
     except (OSError, IndexError, ValueError):
         return float("nan")
+
+
+def rss_bytes(pid: int) -> int:
+    """Resident bytes of a process and its children, the analysis workers (psutil, else
+    Linux ``/proc``; 0 when neither answers)."""
+    try:
+        import psutil
+    except ImportError:
+        return _proc_rss(pid)
+    try:
+        procs = [psutil.Process(pid)]
+        procs += procs[0].children(recursive=True)
+    except psutil.Error:
+        return 0
+    total = 0
+    for p in procs:
+        with contextlib.suppress(psutil.Error):
+            total += p.memory_info().rss
+    return total
+
+
+def _proc_rss(pid: int) -> int:
+    try:
+        pids = [pid]
+        for task in Path(f"/proc/{pid}/task").iterdir():
+            pids += [int(c) for c in (task / "children").read_text().split()]
+        total = 0
+        for p in pids:
+            for line in Path(f"/proc/{p}/status").read_text().splitlines():
+                if line.startswith("VmRSS:"):
+                    total += int(line.split()[1]) * 1024
+        return total
+    except (OSError, ValueError):
+        return 0
+
+
+class Memory:
+    """The peak resident memory of a process tree, sampled every 50 ms in a thread."""
+
+    def __init__(self, pid: int) -> None:
+        self.pid, self.peak = pid, 0
+        self.stop = threading.Event()
+        self.thread = threading.Thread(target=self._sample, daemon=True)
+
+    def _sample(self) -> None:
+        while not self.stop.wait(0.05):
+            self.peak = max(self.peak, rss_bytes(self.pid))
+
+    def __enter__(self) -> Memory:
+        self.thread.start()
+        return self
+
+    def __exit__(self, *_: object) -> None:
+        self.stop.set()
+        self.thread.join(5)
 
 
 def main() -> None:
@@ -176,14 +242,21 @@ def main() -> None:
     )
     deadline = time.monotonic() + args.max_seconds
     tally = Tally()
+    rss_start = rss_end = 0
+    memory = Memory(server.pid)
     try:
         wait_until_up(f"http://127.0.0.1:{port}", time.monotonic() + 30)
         # Warm-up, not counted: the first requests pay for imports and caches.
         asyncio.run(drive(port, body, 5 * args.clients, args.clients, deadline, args.client))
         server_cpu, client_cpu = cpu_seconds(server.pid), time.process_time()
+        rss_start = rss_bytes(server.pid)
         t0 = time.perf_counter()
-        tally = asyncio.run(drive(port, body, args.requests, args.clients, deadline, args.client))
+        with Memory(server.pid) as memory:
+            tally = asyncio.run(
+                drive(port, body, args.requests, args.clients, deadline, args.client)
+            )
         wall = time.perf_counter() - t0
+        rss_end = rss_bytes(server.pid)
         server_cpu = cpu_seconds(server.pid) - server_cpu
         client_cpu = time.process_time() - client_cpu
     finally:
@@ -203,7 +276,11 @@ def main() -> None:
     )
     print(
         f"  server time (Server-Timing app) median {app:.2f} ms; CPU per request: "
-        f"server {server_cpu * per:.2f} ms, client {client_cpu * per:.2f} ms"
+        f"server with its workers {server_cpu * per:.2f} ms, client {client_cpu * per:.2f} ms"
+    )
+    print(
+        f"  resident memory of the server and its workers: {rss_start / 1e6:.0f} MB after "
+        f"the warm-up, peak {memory.peak / 1e6:.0f} MB, {rss_end / 1e6:.0f} MB at the end"
     )
 
 

@@ -53,7 +53,7 @@ WORKERS = 2
 #: How much lower the workers' CPU priority is than the server's (``nice``).
 WORKER_NICENESS = 10
 #: Requests waiting for a worker beyond which a new one is answered 503.
-MAX_QUEUED = 16
+MAX_QUEUED = 32
 #: Problems listed in one refusal; the rest are counted ("... and N more").
 MAX_PROBLEMS = 50
 #: Characters of one problem line in a refusal.
