@@ -321,6 +321,7 @@ def run_case(raw: Any, kind: str | None, loc: Loc | None, budget: float) -> tupl
     """(outcome, failure key or None) of one case."""
     import skidpc
     from skidpc.analysis import rut_curves
+    from skidpc.scenario import scenario_in_units
 
     signal.signal(signal.SIGALRM, _alarm)
     signal.setitimer(signal.ITIMER_REAL, budget)
@@ -331,6 +332,11 @@ def run_case(raw: Any, kind: str | None, loc: Loc | None, budget: float) -> tupl
                 sc = skidpc.load(raw)
             except skidpc.ScenarioError as exc:
                 return "refused", check_refusal(exc.problems, kind, loc)
+            if kind == "to_si":  # a valid US scenario written in SI must stay valid
+                try:
+                    sc = skidpc.load(scenario_in_units(sc, "si"))
+                except skidpc.ScenarioError as exc:
+                    return "refused", "si_form_refused:" + exc.problems[0][:60]
             result, curves, _ = rut_curves(sc)
         outcome = "ran" if result.ok else "ran_error"
         nulled = sorted({d.code for d in result.diagnostics} & {"not_finite", "cost_undefined"})
@@ -365,7 +371,9 @@ def cases(n: int, seed: int) -> Iterator[tuple[int, Any, str | None, Loc | None,
     for i in range(n):
         name, raw = pool[rng.randrange(len(pool))]
         if rng.random() < 0.25:
-            yield i, generated(rng, raw), None, None, f"{name}: generated"
+            to_si = raw.get("units", "us") == "us" and rng.random() < 0.3
+            kind = "to_si" if to_si else None
+            yield i, generated(rng, raw), kind, None, f"{name}: generated" + " to SI" * to_si
         else:
             data, kind, loc, value = mutation(rng, raw)
             yield (
@@ -381,10 +389,15 @@ def _worker(args: tuple[int, int, int, float]) -> dict[str, Any]:
     start, count, seed, budget = args
     outcomes: Counter[str] = Counter()
     failures: dict[str, tuple[int, str]] = {}
+    slowest = (0.0, "")
     for _, raw, kind, loc, text in cases(start + count, seed):
         if _ < start:
             continue
+        t0 = time.perf_counter()
         outcome, failure = run_case(raw, kind, loc, budget)
+        took = time.perf_counter() - t0
+        if took > slowest[0]:
+            slowest = (took, text)
         outcomes[outcome] += 1
         if "+not_finite" in outcome:  # where the equations overflow: examples to read
             key = "note:not_finite:" + ("generated" if kind is None else str(kind))
@@ -397,7 +410,7 @@ def _worker(args: tuple[int, int, int, float]) -> dict[str, Any]:
             if failure not in failures or size < failures[failure][0]:
                 failures[failure] = (size, text)
             failures[failure + "#count"] = (failures.get(failure + "#count", (0, ""))[0] + 1, "")
-    return {"outcomes": dict(outcomes), "failures": failures}
+    return {"outcomes": dict(outcomes), "failures": failures, "slowest": slowest}
 
 
 def fuzz(n: int, seed: int, budget: float = 10.0, workers: int = 1) -> dict[str, Any]:
@@ -427,12 +440,14 @@ def fuzz(n: int, seed: int, budget: float = 10.0, workers: int = 1) -> dict[str,
     for entry in merged.values():
         del entry["size"]
     notes = {k: merged.pop(k) for k in [k for k in merged if k.startswith("note:")]}
+    took, text = max(part["slowest"] for part in parts)
     return {
         "cases": n,
         "seed": seed,
         "outcomes": dict(outcomes),
         "failures": merged,
         "notes": notes,
+        "slowest_case": {"seconds": round(took, 3), "example": text},
     }
 
 
@@ -452,6 +467,8 @@ def main(argv: list[str] | None = None) -> int:
         print(f"  {outcome:12s} {count}")
     for key, entry in sorted(report["notes"].items()):
         print(f"  {key} {entry['count']}, e.g. {entry['example']}")
+    slow = report["slowest_case"]
+    print(f"  slowest case {slow['seconds']} s (budget {args.budget} s): {slow['example']}")
     print(f"distinct failures: {len(report['failures'])}")
     for key, entry in sorted(report["failures"].items(), key=lambda kv: -kv[1]["count"]):
         print(f"  {entry['count']:6d}  {key}\n          e.g. {entry['example']}")
