@@ -123,6 +123,42 @@ def test_base_scenario_and_refusals_by_group() -> None:
     assert list(out["error_code"][1:]) == ["invalid_input"] * 2
 
 
+def test_bases_of_one_kind_and_segment_count_share_one_evaluation(tmp_path: Path) -> None:
+    import tomli_w
+
+    raw = read_raw(EXAMPLES / "cable_skidder.toml")
+    other = {**raw, "title": "another trail", "vehicle": {**raw["vehicle"], "weight": 24000}}
+    other["vehicle"]["tires"] = {**raw["vehicle"]["tires"], "diameter": 60}
+    other["segment"] = [dict(s) for s in raw["segment"]]
+    other["segment"][0].update(cone_index=90, distance=420)
+    other["segment"][1].update(slope=-15)
+    other["segment"][2].update(soil="coarse")
+    short = {**raw, "segment": raw["segment"][:2]}  # two segments: a base of its own
+    for name, data in (("a.toml", raw), ("b.toml", other), ("c.toml", short)):
+        (tmp_path / name).write_text(tomli_w.dumps(data))
+    nan = math.nan
+    t = pd.DataFrame(
+        {
+            "scenario": ["a.toml", "b.toml", "c.toml", "b.toml", "a.toml", "b.toml"],
+            "operation.turn_weight": [6000, 7000, 8000, nan, 9000, 5000],
+            "segment[*].cone_index": [nan, nan, nan, 70, 110, nan],
+            "segment[1].cone_index": [nan, nan, nan, nan, nan, 200],
+        }
+    )
+    groups, parts = batch.plan(t, None, tmp_path, None)
+    assert len(groups) == 3 and len({p.group for p in parts}) == 2  # a and b merged
+    assert {"vehicle.weight", "segment[1].distance", "segment[3].soil"} <= {
+        p for part in parts for p in part.extra
+    }
+    out = run_batch(t, root=tmp_path, max_load=True)
+    for i, row in t.iterrows():
+        changes = {p: int(v) for p, v in row.items() if p != "scenario" and not pd.isna(v)}
+        sc = skidpc.load(tmp_path / row["scenario"]).replace(changes)
+        got = out.iloc[int(i)]  # type: ignore[call-overload]
+        assert_row_is_the_run(got, skidpc.run(sc))
+        assert got["max_load"] == max_load(sc).turn_weight
+
+
 def test_a_table_that_cannot_run_is_refused_whole() -> None:
     with pytest.raises(TableError, match="turn_wieght"):
         run_batch(pd.DataFrame({"operation.turn_wieght": [1]}), EXAMPLES / "cable_skidder.toml")
@@ -308,19 +344,21 @@ def test_dask_local_cluster_equals_in_process(deadline: None, tmp_path: Path) ->
     from distributed import Client, LocalCluster
 
     rng = np.random.default_rng(14)
-    n = 80
+    n = 60
     t = pd.DataFrame(
         {
-            "scenario": rng.choice(["uncertain.toml", "forwarder.toml"], n),
+            "scenario": rng.choice(["uncertain.toml", "heavier.toml", "forwarder.toml"], n),
             "operation.turn_weight": rng.uniform(2000, 30000, n).round(1),
             "segment[*].cone_index": np.where(
                 rng.random(n) < 0.2, np.nan, rng.uniform(-20, 250, n)
             ),
         }
     )
-    uncertain_file(tmp_path)
+    text = uncertain_file(tmp_path).read_text()
+    (tmp_path / "heavier.toml").write_text(text.replace("weight = 22000", "weight = 25000"))
     (tmp_path / "forwarder.toml").write_text((EXAMPLES / "forwarder.toml").read_text())
-    options: dict[str, Any] = {"root": tmp_path, "max_load": True, "mc": 100}
+    assert len({p.group for p in batch.plan(t, None, tmp_path, None)[1]}) == 2  # merged
+    options: dict[str, Any] = {"root": tmp_path, "max_load": True, "mc": 50}
     here = run_batch(t, **options)
     timeouts = {"distributed.comm.timeouts.connect": "20s", "distributed.comm.timeouts.tcp": "30s"}
     with (

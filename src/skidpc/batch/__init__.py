@@ -33,8 +33,9 @@ from ..scenario import Scenario, ScenarioError, read_raw
 from ..scenario.distributions import Distributions
 from ..scenario.paths import parse_path
 from ..uncertainty import UncertainScenario, load_uncertain
-from .cells import Cells, column_values, is_missing, name_of
+from .cells import Cells, column_values, covers, is_missing, name_of
 from .files import OUTPUT_SUFFIXES, TABLE_SUFFIXES, TableError, read_table, write_table
+from .merge import merge
 
 if TYPE_CHECKING:  # pragma: no cover
     import pandas as pd
@@ -117,11 +118,21 @@ class Options:
 
 @dataclass(frozen=True)
 class Part:
-    """Rows of one group that give the same columns, evaluated in one sweep."""
+    """Rows of one base (or of bases merged with it) that give the same columns, evaluated
+    in one sweep; ``extra`` holds each row's own base's values of the paths in which merged
+    bases differ (:mod:`.merge`), applied before the row's cells."""
 
     group: int
     columns: tuple[str, ...]
     positions: npt.NDArray[np.intp]
+    extra: dict[str, list[Any]] = field(default_factory=dict)
+
+    def table(self, table: pd.DataFrame) -> pd.DataFrame:
+        """The part's rows as a table of their own: the extra columns, then the cells."""
+        import pandas as pd
+
+        sub = table.iloc[self.positions][list(self.columns)].reset_index(drop=True)
+        return pd.concat([pd.DataFrame(self.extra), sub], axis=1) if self.extra else sub
 
 
 class _Bases:
@@ -208,19 +219,47 @@ def plan(
     if SCENARIO not in table.columns and base is None:
         raise TableError(["no scenario: give a 'scenario' column or a base scenario"])
     n = len(table)
-    sources = _names(table, SCENARIO)
-    presets = _names(table, PRESET)
     cells = {p: Cells.of(p, table[p]) for p in paths}
     texts = {p: c.fixed for p, c in cells.items() if c.fixed is not None}
     given = np.zeros((n, len(paths)), dtype=bool)
     for j, c in enumerate(cells.values()):
         given[:, j] = c.given
     pattern = np.unique(given, axis=0, return_inverse=True)[1].reshape(-1).tolist()
+    groups, row_group, patterns = _assign(table, base, root, resolver, texts, pattern)
+    lead, extra = merge([None if g.base is None else (g.base, g.distributions) for g in groups])
+    sets: dict[tuple[int, int], list[int]] = {}
+    for (g, k), rows in patterns.items():
+        if groups[g].base is not None:
+            sets.setdefault((lead[g], k), []).extend(rows)
+    parts = []
+    for (g, _), rows in sets.items():
+        rows.sort()
+        columns = tuple(p for j, p in enumerate(paths) if given[rows[0], j])
+        drawn = [p for p in extra[g] if not any(covers(c, p) for c in columns)]
+        for start in range(0, len(rows), partition_rows):
+            chunk = np.asarray(rows[start : start + partition_rows], dtype=np.intp)
+            values = {p: [extra[row_group[i]][p] for i in chunk] for p in drawn}
+            parts.append(Part(g, columns, chunk, values))
+    return groups, parts
+
+
+def _assign(
+    table: pd.DataFrame,
+    base: Any,
+    root: Path,
+    resolver: PresetResolver | None,
+    texts: dict[str, list[Any]],
+    pattern: list[int],
+) -> tuple[list[Group], list[int], dict[tuple[int, int], list[int]]]:
+    """Each row's group (one base each, built here) and the rows of each (group, given
+    columns) pattern."""
+    sources, presets = _names(table, SCENARIO), _names(table, PRESET)
     bases = _Bases(base, root, resolver)
     groups: list[Group] = []
     index: dict[tuple[Any, ...], int] = {}
-    patterns: dict[tuple[int, Any], list[int]] = {}
-    for i in range(n):
+    row_group: list[int] = []
+    patterns: dict[tuple[int, int], list[int]] = {}
+    for i in range(len(table)):
         fixed = tuple((p, f[i]) for p, f in texts.items() if f[i] is not None)
         key = (sources[i], presets[i], fixed)
         if key not in index:
@@ -232,16 +271,9 @@ def plan(
                 groups.append(Group(None, _refusal_text(exc)))
         g = index[key]
         groups[g].positions.append(i)
+        row_group.append(g)
         patterns.setdefault((g, pattern[i]), []).append(i)
-    parts = []
-    for (g, _), rows in patterns.items():
-        if groups[g].base is None:
-            continue
-        columns = tuple(p for j, p in enumerate(paths) if given[rows[0], j])
-        for start in range(0, len(rows), partition_rows):
-            chunk = np.asarray(rows[start : start + partition_rows], dtype=np.intp)
-            parts.append(Part(g, columns, chunk))
-    return groups, parts
+    return groups, row_group, patterns
 
 
 def _refusal_text(exc: ScenarioError) -> str:
@@ -308,9 +340,11 @@ def _refused(n: int, units: str | None, message: str) -> pd.DataFrame:
 
 
 def evaluate_part(table: pd.DataFrame, part: Part, group: Group, options: Options) -> pd.DataFrame:
-    """The result columns of one part's rows (in the part's order)."""
-    rows = part.positions
-    variations = {p: column_values(table[p], rows) for p in part.columns}
+    """The result columns of one part's rows (in the part's order), evaluated on the part's
+    own table (:meth:`Part.table`), as a Dask worker evaluates it."""
+    sub = part.table(table)
+    rows = np.arange(len(sub), dtype=np.intp)
+    variations = {p: column_values(sub[p], rows) for p in sub.columns}
     return _evaluate(group, variations, rows.size, options)
 
 
@@ -417,7 +451,7 @@ def _on_dask(
     futures = {}
     for part in parts:
         rows = part.positions
-        sub = table.iloc[rows][list(part.columns)].reset_index(drop=True)
+        sub = part.table(table)
         future = client.submit(
             run_batch,
             sub,
@@ -434,7 +468,7 @@ def _on_dask(
     for future in as_completed(list(futures)):
         part = futures[future]
         done = future.result()
-        frame = done.drop(columns=["row", *part.columns]).reset_index(drop=True)
+        frame = done.drop(columns=["row", *part.extra, *part.columns]).reset_index(drop=True)
         # the worker numbered the messages; run_batch numbers them once, for every row
         frame["error_message"] = [
             None if is_missing(m) else m.split(": ", 1)[1] for m in frame["error_message"]

@@ -112,3 +112,11 @@ def sweep_values(cells: list[Any]) -> npt.NDArray[Any]:
     except OverflowError:  # an integer beyond int64: the loader words the refusal
         pass
     return np.asarray(cells, dtype=object)
+
+
+def covers(given: str, other: str) -> bool:
+    """The column ``given`` sets the field ``other`` (``segment[*].x`` sets every
+    ``segment[j].x``)."""
+    a, b = parse_path(given), parse_path(other)
+    same = (a.section, a.field) == (b.section, b.field)
+    return same and (a.index == "*" or a.index == b.index)

@@ -21,7 +21,7 @@ import numpy.typing as npt
 from ..api import SUMMARY_FIELDS
 from ..scenario import Scenario
 from ..scenario.distributions import Distributions
-from ..scenario.paths import parse_path
+from .cells import covers
 
 if TYPE_CHECKING:  # pragma: no cover
     import pandas as pd
@@ -40,17 +40,10 @@ def column_key(name: str) -> tuple[int, int]:
     return (order, STATS.index(stat))
 
 
-def _covers(given: str, drawn: str) -> bool:
-    """The row's column ``given`` sets the distribution field ``drawn``."""
-    a, b = parse_path(given), parse_path(drawn)
-    same = (a.section, a.field) == (b.section, b.field)
-    return same and (a.index == "*" or a.index == b.index)
-
-
 def kept(distributions: Distributions, given: Iterable[str]) -> Distributions:
     """The distributions a row draws: those of fields its cells do not set."""
     columns = list(given)
-    fields = {p: d for p, d in distributions.items() if not any(_covers(c, p) for c in columns)}
+    fields = {p: d for p, d in distributions.items() if not any(covers(c, p) for c in columns)}
     return Distributions(fields, distributions.correlate_segments)
 
 
