@@ -41,7 +41,7 @@ from starlette.exceptions import HTTPException as StarletteHTTPException
 from .. import __version__
 from ..catalogue import Machine, catalogue_json, load_catalogue
 from ..scenario import scenario_json_schema, vehicle_from_us
-from . import trust
+from . import terrain, trust, uncertainty
 from .limits import Analyses, capped
 from .middleware import (
     MAX_BODY_BYTES,
@@ -76,6 +76,9 @@ ASSETS = {
     "app.js": "text/javascript",
     "app.css": "text/css",
     "example.json": "application/json",
+    "uncertainty.js": "text/javascript",
+    "terrain.js": "text/javascript",
+    "panels.css": "text/css",
 }
 
 Units = Literal["us", "si"]
@@ -139,6 +142,8 @@ def create_app(
     register_conversion(app, pool)
     register_files(app, pool)
     trust.register(app, machines)  # /api/check, kind defaults, drafts, fair compare
+    uncertainty.register(app)  # /api/uncertainty, /api/mc, /api/sensitivity (issue 13)
+    terrain.register(app)  # /api/profile: a trail from a GPX track or a line on a DEM
     return app
 
 

@@ -37,6 +37,9 @@ LOOPBACK_HOSTS = ("localhost", "127.0.0.1", "::1")
 #: POST endpoints whose body is text (a TOML or JSON file), not a JSON document.
 TEXT_ENDPOINTS = frozenset({"/api/import/toml", "/api/draft/open"})
 SAFE_METHODS = frozenset({"GET", "HEAD", "OPTIONS"})
+#: POST endpoints taking a multipart upload (GPX, GeoJSON, GeoTIFF files), each with its
+#: own body limit in bytes (a DEM is larger than any scenario).
+UPLOAD_ENDPOINTS = {"/api/profile": 20_000_000}
 
 #: The page: its script, styles and data from the server only; Plotly sets inline style
 #: attributes on its SVG, hence 'unsafe-inline' for styles (never for scripts).
@@ -134,13 +137,18 @@ class RequestGuard:
             return problem(403, "Cross-origin request refused", "writes only from this page")
         if (_header(scope, b"sec-fetch-site") or "same-origin") not in ("same-origin", "none"):
             return problem(403, "Cross-origin request refused", "writes only from this page")
-        if scope["path"] not in TEXT_ENDPOINTS:
-            media = (_header(scope, b"content-type") or "").split(";")[0].strip().lower()
-            if media != "application/json" and not media.endswith("+json"):
-                return problem(415, "Unsupported media type", "send application/json")
+        media = (_header(scope, b"content-type") or "").split(";")[0].strip().lower()
+        if scope["path"] in UPLOAD_ENDPOINTS:
+            if media != "multipart/form-data":
+                return problem(415, "Unsupported media type", "send multipart/form-data")
+        elif scope["path"] not in TEXT_ENDPOINTS and not (
+            media == "application/json" or media.endswith("+json")
+        ):
+            return problem(415, "Unsupported media type", "send application/json")
+        limit = UPLOAD_ENDPOINTS.get(scope["path"], MAX_BODY_BYTES)
         declared = _header(scope, b"content-length")
-        if declared is not None and (not declared.isdigit() or int(declared) > MAX_BODY_BYTES):
-            return _too_big()
+        if declared is not None and (not declared.isdigit() or int(declared) > limit):
+            return _too_big(limit)
         return None
 
     async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
@@ -151,11 +159,13 @@ class RequestGuard:
         if refused is not None:
             await refused(scope, receive, send)
             return
-        body, more = await _read_body(receive)
+        limit = UPLOAD_ENDPOINTS.get(scope["path"], MAX_BODY_BYTES)
+        body, more = await _read_body(receive, limit)
         if body is None:  # over the limit, or a disconnect
-            await (_too_big() if more else self.app)(scope, receive, send)
+            await (_too_big(limit) if more else self.app)(scope, receive, send)
             return
-        if scope["path"] not in TEXT_ENDPOINTS and _LONE_SURROGATE.search(body):
+        textual = scope["path"] not in TEXT_ENDPOINTS and scope["path"] not in UPLOAD_ENDPOINTS
+        if textual and _LONE_SURROGATE.search(body):
             paths = surrogate_paths(body)
             if paths:
                 await problem(422, "Invalid text", "; ".join(paths[:50]), [*paths[:50]])(
@@ -174,11 +184,11 @@ class RequestGuard:
         await self.app(scope, replay, send)
 
 
-def _too_big() -> Response:
-    return problem(413, "Request body too large", f"the limit is {MAX_BODY_BYTES:,} bytes")
+def _too_big(limit: int = MAX_BODY_BYTES) -> Response:
+    return problem(413, "Request body too large", f"the limit is {limit:,} bytes")
 
 
-async def _read_body(receive: Receive) -> tuple[bytes | None, bool]:
+async def _read_body(receive: Receive, limit: int = MAX_BODY_BYTES) -> tuple[bytes | None, bool]:
     """The whole body (at most the limit); (None, True) over it, (None, False) on a
     disconnect."""
     chunks: list[bytes] = []
@@ -190,7 +200,7 @@ async def _read_body(receive: Receive) -> tuple[bytes | None, bool]:
             return None, False
         chunk = message.get("body", b"")
         received += len(chunk)
-        if received > MAX_BODY_BYTES:
+        if received > limit:
             return None, True
         chunks.append(chunk)
         more = message.get("more_body", False)

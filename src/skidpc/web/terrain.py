@@ -1,0 +1,102 @@
+"""The page's terrain upload (issue 14 item 2): ``POST /api/profile``.
+
+A multipart form with a GPX track (``gpx``), or a GeoJSON or GPX line (``line``) with a
+GeoTIFF DEM (``dem``), optionally a cone index raster (``cone_index_raster``), and the
+options of ``skidpc profile`` as text fields (``units``, ``segment_length`` or
+``slope_break`` with ``min_length``, ``cone_index``, ``soil``, ``traffic``, ``slash``,
+``max_rut_depth``, ``reverse``, ``elevation_unit``). The answer is
+:func:`skidpc.terrain.profile_from_upload`'s: ``{"units", "segments", "total_distance",
+"profile": {"horizontal", "elevation"}}`` in ft (US) or m (SI); a
+:class:`~skidpc.terrain.TerrainError` is a 422 problem with its one-line message (the
+uploaded files named by their own names).
+
+The body may be up to :data:`MAX_UPLOAD_BYTES` (413 over it; the request guard of
+:mod:`.middleware` allows this endpoint that size and the multipart content type), and
+the profile is computed in the app's worker processes (:class:`.limits.Analyses`).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+from fastapi import FastAPI, Request
+from fastapi.responses import Response
+from starlette.datastructures import UploadFile
+
+from .middleware import UPLOAD_ENDPOINTS, ScenarioProblemError
+
+PATH = "/api/profile"
+#: Bytes of one upload (every file and field together).
+MAX_UPLOAD_BYTES = UPLOAD_ENDPOINTS[PATH]
+#: The form's file fields (:data:`skidpc.terrain.upload.FILE_FIELDS`, not imported here:
+#: the terrain package is loaded in the workers only).
+FILE_FIELDS = ("gpx", "line", "dem", "cone_index_raster")
+#: Fields of one form, at most.
+MAX_FIELDS = 40
+
+
+def profile_answer(files: Mapping[str, tuple[str | None, bytes]], form: Mapping[str, str]) -> bytes:
+    """The answer of ``POST /api/profile`` (runs in a worker process)."""
+    from ..terrain import TerrainError, profile_from_upload
+    from .render import to_json
+
+    try:
+        return to_json(profile_from_upload(files, form))
+    except TerrainError as exc:
+        raise ScenarioProblemError([str(exc)[:300]], 422, "Invalid trail") from None
+
+
+async def read_form(request: Request) -> tuple[dict[str, tuple[str | None, bytes]], dict[str, str]]:
+    """The upload's files (field → name, bytes) and text fields; an empty file input is
+    left out, a field given twice or a file under a text field's name is refused."""
+    form = await request.form(max_files=len(FILE_FIELDS), max_fields=MAX_FIELDS)
+    files: dict[str, tuple[str | None, bytes]] = {}
+    fields: dict[str, str] = {}
+    try:
+        for key in set(form.keys()):
+            values = form.getlist(key)
+            if len(values) > 1:
+                raise ScenarioProblemError([f"{key}: given {len(values)} times; give it once"])
+            value = values[0]
+            if isinstance(value, UploadFile):
+                if key not in FILE_FIELDS:
+                    raise ScenarioProblemError(
+                        [f"{key}: not a file field (files: {', '.join(FILE_FIELDS)})"]
+                    )
+                content = await value.read()
+                if content or value.filename:
+                    files[key] = (value.filename, content)
+            elif key in FILE_FIELDS:
+                raise ScenarioProblemError([f"{key}: give a file"])
+            elif value != "":
+                fields[key] = value
+    finally:
+        await form.close()
+    if not files:
+        raise ScenarioProblemError(
+            ["give a GPX track (gpx), or a line (line) and a GeoTIFF DEM (dem)"], 422, "No trail"
+        )
+    return files, fields
+
+
+def register(app: FastAPI) -> None:
+    """``POST /api/profile``; the profile is computed in ``app.state.analyses``."""
+
+    @app.post(
+        PATH,
+        summary="Trail profile from an uploaded GPX track or a line on a DEM",
+        openapi_extra={
+            "requestBody": {
+                "content": {"multipart/form-data": {"schema": {"type": "object"}}},
+                "required": True,
+            }
+        },
+    )
+    async def api_profile(request: Request) -> Response:
+        """A multipart form: files ``gpx``, or ``line`` and ``dem``, optionally
+        ``cone_index_raster``; the options of ``skidpc profile`` as text fields.
+        Answers ``{"units", "segments", "total_distance", "profile": {"horizontal",
+        "elevation"}}``, the segments as the ``[[segment]]`` tables of a scenario."""
+        files, fields = await read_form(request)
+        data = await request.app.state.analyses.call(profile_answer, files, fields)
+        return Response(data, media_type="application/json")
