@@ -5,6 +5,7 @@ cluster, and against a loop of ``skidpc.run(base.replace(row))``.
     python benchmarks/bench_batch.py --rows 100000 --segments 10
     python benchmarks/bench_batch.py --max-load-rows 400   # the C-3 search per row too
     python benchmarks/bench_batch.py --mc-rows 400         # 1,000 Monte Carlo draws per row
+    python benchmarks/bench_batch.py --files 200           # 200 trail files of one kind
 
 The table varies the turn weight, every segment's cone index and slope, and the machine
 weight over two bases (the cable skidder and the forwarder of ``examples/``, their
@@ -98,6 +99,7 @@ def main() -> None:
     parser.add_argument("--max-load-rows", type=int, default=0)
     parser.add_argument("--mc-rows", type=int, default=0)
     parser.add_argument("--draws", type=int, default=1000)
+    parser.add_argument("--files", type=int, default=0, help="trail files of one kind")
     args = parser.parse_args()
 
     import tempfile
@@ -111,6 +113,8 @@ def main() -> None:
         segs = args.segments or "the examples'"
         print(f"skidpc batch: {args.rows:,} rows over {len(BASES)} bases, {segs} segments")
         run_batch(table.head(50), root=root)  # warm up (imports, first evaluation)
+        if args.files:
+            files_bench(root, args)
         loop_rate = report(
             "loop of run(replace())", args.sample, loop(table.head(args.sample), root)
         )
@@ -151,6 +155,40 @@ def main() -> None:
                 pd.testing.assert_frame_equal(ml_there, ml_here)
             if args.mc_rows:
                 mc_bench(table.head(args.mc_rows), root, client, args)
+
+
+def files_bench(root: Path, args: argparse.Namespace) -> None:
+    """``--files`` cable-skidder trails (their segments' lengths, slopes and cone indexes
+    drawn), the rows spread over them: merged into one evaluation per partition."""
+    import tomli_w
+
+    from skidpc.batch import plan
+
+    rng = np.random.default_rng(7)
+    raw = skidpc.scenario.read_raw(root / BASES[0])
+    names = [f"trail{k}.toml" for k in range(args.files)]
+    for name in names:
+        for seg in raw["segment"]:
+            seg.update(distance=float(rng.integers(100, 900)), slope=float(rng.integers(-30, 15)))
+            seg.update(cone_index=float(rng.integers(60, 250)))
+        (root / name).write_text(tomli_w.dumps(raw))
+    table = make_table(args.rows).assign(scenario=rng.choice(names, args.rows))
+    table = table.drop(columns=["segment[*].cone_index", "segment[*].slope"])
+    table["operation.turn_weight"] = table["operation.turn_weight"].clip(2000, 14000)
+    table["vehicle.weight"] = table["vehicle.weight"].clip(18000, 26000)
+    parts = plan(table, None, root, None)[1]
+    print(
+        f"{args.rows:,} rows over {args.files} trail files of one kind "
+        f"({len({p.group for p in parts})} evaluation set, {len(parts)} partitions):"
+    )
+    sample = table.head(args.sample)
+    bases = {name: skidpc.load(root / name) for name in names}
+    start = time.perf_counter()
+    for row in sample.to_dict("records"):
+        skidpc.run(bases[row.pop("scenario")].replace(row))
+    loop_rate = report("loop of run(replace())", len(sample), time.perf_counter() - start)
+    seconds, _ = timed(table, root)
+    report("run_batch in-process", args.rows, seconds, loop_rate)
 
 
 def mc_bench(table: pd.DataFrame, root: Path, client: Any, args: argparse.Namespace) -> None:
