@@ -9,12 +9,16 @@ is reported with its row number and the field path, without stopping the others.
 
 How rows are evaluated: rows are grouped by their base (scenario file, preset and any text
 value that changes the scenario's structure, e.g. ``operation.suspension``); one base
-scenario is built per group; the group's rows are split by which columns they give (an
-empty cell keeps the base value) and then into partitions of at most
+scenario is built per group, and bases of one kind and segment count that differ only in
+numbers are merged (:mod:`.merge`). The rows of a base are split by which columns they give
+(an empty cell keeps the base value) and then into partitions of at most
 :data:`PARTITION_ROWS` rows, and each partition is one :func:`skidpc.sweep` — one
-evaluation of the array core. With a ``dask.distributed`` client the same partitions are
-tasks that call :func:`run_batch` on a worker; the results are identical (the array core
-computes every variant independently of the others in its evaluation).
+evaluation of the array core — of its own table (:meth:`Part.table`). With a
+``dask.distributed`` client the same partitions are tasks that call :func:`run_batch` on
+that table on a worker, so the results are identical to an in-process run.
+
+Modules: :mod:`.cells` (reading cells), :mod:`.files` (tables on disk), :mod:`.merge`,
+:mod:`.mc` (Monte Carlo per row).
 """
 
 from __future__ import annotations
