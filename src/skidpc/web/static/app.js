@@ -1652,6 +1652,8 @@ ${GEAR_COLS.map((c) => `<th scope="col">${esc(c.label)} <span class="u">${esc(un
     await validateNow();
     document.body.dataset.ready = "true";
   }
+  // The page's panels (terrain.js, uncertainty.js): read the scenario, its units, replace the profile.
+  window.skidpc = { scenario: () => (state.scenario ? clone(state.scenario) : null), units: () => units(), setSegments: (segs) => { state.scenario.segment = clone(segs); profileChanged(); } };
   if (document.readyState === "loading") document.addEventListener("DOMContentLoaded", init);
   else init();
 })();

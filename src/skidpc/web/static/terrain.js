@@ -1,0 +1,103 @@
+/* skidpc serve — the terrain panel (issue 14): upload a GPX track, or a GeoJSON line with
+   a GeoTIFF DEM (and a cone index raster), send them with the options of `skidpc profile`
+   to POST /api/profile, put the segments the server cuts into the profile table (through
+   window.skidpc, app.js) and draw the trail's elevation profile before any run. */
+"use strict";
+
+(() => {
+  const $ = (id) => document.getElementById(id);
+  const esc = (s) =>
+    String(s).replace(/[&<>"']/g, (c) => ({ "&": "&amp;", "<": "&lt;", ">": "&gt;", '"': "&quot;", "'": "&#39;" })[c]);
+  const FILES = ["gpx", "line", "dem", "cone_index_raster"];
+  const NUMBERS = ["min_length", "cone_index", "slash", "max_rut_depth"];
+  const CHOICES = ["soil", "traffic", "elevation_unit"];
+
+  function showProblem(data) {
+    const box = $("terrain-problem");
+    if (!data) {
+      box.hidden = true;
+      box.innerHTML = "";
+      return;
+    }
+    const errors = Array.isArray(data.errors) ? data.errors.filter((e) => typeof e === "string") : [];
+    const lines = errors.length ? errors : [typeof data.detail === "string" ? data.detail : ""];
+    box.innerHTML = `<p><strong>${esc(typeof data.title === "string" ? data.title : "Error")}</strong></p><ul>${lines
+      .map((l) => `<li>${esc(l)}</li>`)
+      .join("")}</ul>`;
+    box.hidden = false;
+  }
+  function form() {
+    const units = window.skidpc && window.skidpc.units ? window.skidpc.units() : "us";
+    const body = new FormData();
+    body.append("units", units);
+    for (const name of FILES) {
+      const f = $(`terrain-${name}`).files[0];
+      if (f) body.append(name, f, f.name);
+    }
+    const cut = $("terrain-cut").value;
+    const by = $("terrain-by").value.trim();
+    if (by !== "") body.append(cut, by);
+    for (const name of NUMBERS) {
+      const v = $(`terrain-${name}`).value.trim();
+      if (v !== "") body.append(name, v);
+    }
+    for (const name of CHOICES) {
+      const v = $(`terrain-${name}`).value;
+      if (v) body.append(name, v);
+    }
+    if ($("terrain-reverse").checked) body.append("reverse", "true");
+    return body;
+  }
+  async function read() {
+    showProblem(null);
+    $("terrain-note").textContent = "Reading the trail…";
+    let res;
+    let data = null;
+    try {
+      res = await fetch("/api/profile", { method: "POST", body: form() });
+      data = await res.json();
+    } catch (e) {
+      data = { title: "No answer", detail: "cannot reach the skidpc server, or its answer could not be read" };
+    }
+    if (!res || !res.ok) {
+      $("terrain-note").textContent = "";
+      showProblem(data);
+      return;
+    }
+    const unit = data.units === "si" ? "m" : "ft";
+    if (window.skidpc && window.skidpc.setSegments) window.skidpc.setSegments(data.segments);
+    const n = data.segments.length;
+    $("terrain-note").textContent = `${n} segment${n === 1 ? "" : "s"}, ${data.total_distance.toLocaleString("en-US")} ${unit} along the ground: the profile table is filled.`;
+    draw(data, unit);
+  }
+  function draw(data, unit) {
+    const el = $("terrain-chart");
+    el.hidden = false;
+    if (!window.Plotly) {
+      el.textContent = "The chart needs /static/plotly.min.js, which did not load.";
+      return;
+    }
+    Plotly.react(
+      el,
+      [{ x: data.profile.horizontal, y: data.profile.elevation, mode: "lines", name: "Elevation", line: { color: "#5e5c64", width: 2 }, fill: "tozeroy", fillcolor: "rgba(94,92,100,0.12)", hovertemplate: `%{x:.1f} ${unit}: %{y:.1f} ${unit}<extra></extra>` }],
+      {
+        title: { text: "Elevation profile of the uploaded trail", font: { size: 13 } },
+        margin: { l: 56, r: 24, t: 34, b: 44 },
+        font: { family: "system-ui, sans-serif", size: 11 },
+        paper_bgcolor: "rgba(0,0,0,0)",
+        plot_bgcolor: "rgba(0,0,0,0)",
+        xaxis: { title: { text: `Horizontal distance from the loading point (${unit})` } },
+        yaxis: { title: { text: `Elevation (${unit})` } },
+      },
+      { responsive: true, displaylogo: false, modeBarButtonsToRemove: ["select2d", "lasso2d", "toImage"] },
+    );
+  }
+  function init() {
+    const section = $("terrain-section");
+    if (!section) return;
+    $("terrain-read").addEventListener("click", read);
+    section.dataset.ready = "true";
+  }
+  if (document.readyState === "loading") document.addEventListener("DOMContentLoaded", init);
+  else init();
+})();

@@ -1,0 +1,361 @@
+/* skidpc serve — the uncertainty panel (issue 13): make fields of the current scenario
+   distributions, run Monte Carlo (POST /api/mc) and sensitivity (POST /api/sensitivity)
+   and draw what the server sends: histograms and cumulative curves with p5/p50/p95, the
+   failure probability along the trail, the ranking of the inputs. The scenario is read
+   through window.skidpc (app.js); every statistic and every bin is the library's. */
+"use strict";
+
+(() => {
+  const $ = (id) => document.getElementById(id);
+  const esc = (s) =>
+    String(s).replace(/[&<>"']/g, (c) => ({ "&": "&amp;", "<": "&lt;", ">": "&gt;", '"': "&quot;", "'": "&#39;" })[c]);
+  const PLOT_CONFIG = { responsive: true, displaylogo: false, modeBarButtonsToRemove: ["select2d", "lasso2d", "toImage"] };
+  const layout = (title) => ({
+    title: { text: title, font: { size: 13 } },
+    margin: { l: 56, r: 56, t: 34, b: 44 },
+    legend: { orientation: "h", x: 0, y: 1.0, yanchor: "bottom" },
+    font: { family: "system-ui, sans-serif", size: 11 },
+    paper_bgcolor: "rgba(0,0,0,0)",
+    plot_bgcolor: "rgba(0,0,0,0)",
+  });
+  const PARAM_NAMES = { mean: "Mean", sd: "Standard deviation", low: "Low", mode: "Mode", high: "High" };
+  let OPTIONS = null; // GET /api/uncertainty
+  let rowSeq = 0;
+
+  const fmt = (v, dec) =>
+    v === null || v === undefined || Number.isNaN(v)
+      ? "—"
+      : Number(v).toLocaleString("en-US", { minimumFractionDigits: dec, maximumFractionDigits: dec });
+  const pct = (p) => (p === null || p === undefined ? "—" : `${(100 * p).toFixed(1)} %`);
+  const scenario = () => (window.skidpc && window.skidpc.scenario ? window.skidpc.scenario() : null);
+
+  async function call(path, body) {
+    let res;
+    try {
+      res = await fetch(path, {
+        method: body === undefined ? "GET" : "POST",
+        headers: body === undefined ? {} : { "Content-Type": "application/json" },
+        body: body === undefined ? undefined : JSON.stringify(body),
+      });
+    } catch (e) {
+      return { ok: false, data: { title: "No connection", detail: "cannot reach the skidpc server" } };
+    }
+    let data = null;
+    try {
+      data = await res.json();
+    } catch (e) {
+      data = { title: "Error", detail: `the server answered ${res.status}` };
+    }
+    return { ok: res.ok, status: res.status, data };
+  }
+  function showProblem(data) {
+    const box = $("unc-problem");
+    if (!data) {
+      box.hidden = true;
+      box.innerHTML = "";
+      return;
+    }
+    const errors = Array.isArray(data.errors) ? data.errors.filter((e) => typeof e === "string") : [];
+    const lines = errors.length ? errors : [typeof data.detail === "string" ? data.detail : ""];
+    box.innerHTML = `<p><strong>${esc(typeof data.title === "string" ? data.title : "Error")}</strong></p><ul>${lines
+      .map((l) => `<li>${esc(l)}</li>`)
+      .join("")}</ul>`;
+    box.hidden = false;
+  }
+
+  // ------------------------------------------------------------------ the distributions
+  // Every numeric field of the scenario as a path (segment[2].cone_index, and
+  // segment[*].FIELD for the whole trail), offered as suggestions for the path field.
+  function numericPaths(sc) {
+    const out = new Set();
+    const walk = (obj, prefix) => {
+      for (const [k, v] of Object.entries(obj || {})) {
+        if (typeof v === "number") out.add(`${prefix}${k}`);
+        else if (Array.isArray(v)) v.forEach((item, i) => walk(item, `${prefix}${k}[${i + 1}].`));
+        else if (v && typeof v === "object") walk(v, `${prefix}${k}.`);
+      }
+    };
+    if (!sc) return [];
+    for (const seg of sc.segment || []) for (const [k, v] of Object.entries(seg)) if (typeof v === "number") out.add(`segment[*].${k}`);
+    walk({ vehicle: sc.vehicle, operation: sc.operation, max_load: sc.max_load, segment: sc.segment }, "");
+    return [...out];
+  }
+  function valueAt(sc, path) {
+    let o = sc;
+    for (const token of path.replace("[*]", "[1]").split(".")) {
+      const m = token.match(/^([^[]+)(?:\[(\d+)\])?$/);
+      if (!m || o == null) return undefined;
+      o = o[m[1]];
+      if (m[2] !== undefined) o = o == null ? undefined : o[Number(m[2]) - 1];
+    }
+    return typeof o === "number" ? o : undefined;
+  }
+  function paramsOf(dist) {
+    const d = OPTIONS && OPTIONS.distributions[dist];
+    return d ? [...d.required, ...d.optional] : [];
+  }
+  function allParams() {
+    const names = [];
+    for (const d of Object.keys((OPTIONS && OPTIONS.distributions) || {})) for (const p of paramsOf(d)) if (!names.includes(p)) names.push(p);
+    return names;
+  }
+  function showParams(row) {
+    const dist = row.querySelector("[data-role=dist]").value;
+    const d = OPTIONS.distributions[dist];
+    for (const el of row.querySelectorAll("[data-param]")) {
+      const p = el.dataset.param;
+      const wrap = el.closest(".field");
+      wrap.hidden = !paramsOf(dist).includes(p);
+      el.placeholder = d.optional.includes(p) ? "none" : "";
+    }
+  }
+  function addRow(path) {
+    const k = ++rowSeq;
+    const sc = scenario();
+    const p = path || "segment[*].cone_index";
+    const mean = sc ? valueAt(sc, p) : undefined;
+    const dists = Object.keys(OPTIONS.distributions);
+    const params = allParams()
+      .map(
+        (name) => `<div class="field"><label for="unc-${name}-${k}">${esc(PARAM_NAMES[name] || name)}</label>
+        <input type="number" step="any" id="unc-${name}-${k}" data-param="${esc(name)}" value="${name === "mean" && mean !== undefined ? esc(mean) : ""}"></div>`,
+      )
+      .join("");
+    const row = document.createElement("fieldset");
+    row.className = "unc-row";
+    row.innerHTML = `<legend>Distribution ${k}</legend><div class="fields">
+      <div class="field wide"><label for="unc-path-${k}">Field</label>
+        <input type="text" id="unc-path-${k}" data-role="path" list="unc-paths" spellcheck="false" value="${esc(p)}"></div>
+      <div class="field"><label for="unc-dist-${k}">Distribution</label>
+        <select id="unc-dist-${k}" data-role="dist">${dists.map((d) => `<option value="${esc(d)}">${esc(d)}</option>`).join("")}</select></div>
+      ${params}</div>
+      <button type="button" data-role="remove">Remove distribution ${k}</button>`;
+    $("unc-rows").append(row);
+    showParams(row);
+    refreshPaths();
+  }
+  function refreshPaths() {
+    $("unc-paths").innerHTML = numericPaths(scenario())
+      .map((p) => `<option value="${esc(p)}"></option>`)
+      .join("");
+  }
+  function distributions() {
+    const out = {};
+    for (const row of $("unc-rows").querySelectorAll(".unc-row")) {
+      const path = row.querySelector("[data-role=path]").value.trim();
+      const dist = row.querySelector("[data-role=dist]").value;
+      const table = { dist };
+      for (const p of paramsOf(dist)) {
+        const raw = row.querySelector(`[data-param=${p}]`).value.trim();
+        if (raw !== "") table[p] = Number(raw);
+      }
+      if (path) out[path] = table;
+    }
+    return out;
+  }
+  function request(extra) {
+    return {
+      scenario: scenario(),
+      distributions: distributions(),
+      correlate_segments: $("unc-correlate").checked,
+      ...extra,
+    };
+  }
+  const intOr = (id, fallback) => {
+    const v = $(id).value.trim();
+    return v === "" ? fallback : Number(v);
+  };
+
+  // ------------------------------------------------------------------ Monte Carlo
+  async function runMc() {
+    showProblem(null);
+    $("unc-mc-note").textContent = "Drawing…";
+    const r = await call("/api/mc", request({ draws: intOr("unc-draws", 1000), seed: intOr("unc-seed", 1) }));
+    if (!r.ok) {
+      $("unc-mc-note").textContent = "";
+      showProblem(r.data);
+      return;
+    }
+    const mc = r.data.result.mc;
+    $("unc-mc-note").textContent = `${mc.draws.toLocaleString("en-US")} draws, seed ${mc.seed}.`;
+    $("unc-mc-out").hidden = false;
+    $("unc-failure").textContent = `Failure probability: ${pct(mc.failure_probability)} of ${mc.draws.toLocaleString("en-US")} draws`;
+    renderStats(r.data);
+    drawHistograms(r.data.histograms);
+    drawFailure(r.data);
+  }
+  function renderStats(data) {
+    const summary = data.result.mc.summary;
+    const rows = data.histograms
+      .map((h) => {
+        const s = summary[h.field];
+        const cells = ["mean", "sd", "p5", "p50", "p95"].map((k) => `<td>${s ? fmt(s[k], h.decimals) : "—"}</td>`).join("");
+        return `<tr><th scope="row">${esc(h.title)} (${esc(h.unit)})</th>${cells}</tr>`;
+      })
+      .join("");
+    const fails = data.result.mc.failures
+      .map((f) => `<li>${esc(f.code)}${f.segment ? ` at segment ${f.segment}` : ""}: ${pct(f.probability)}</li>`)
+      .join("");
+    $("unc-stats").innerHTML = `<thead><tr><th scope="col">Successful draws</th><th scope="col">mean</th><th scope="col">sd</th><th scope="col">p5</th><th scope="col">p50</th><th scope="col">p95</th></tr></thead><tbody>${rows}</tbody>`;
+    $("unc-failures").innerHTML = fails;
+  }
+  function marks(h, yref) {
+    const shapes = [];
+    const notes = [];
+    for (const q of ["p5", "p50", "p95"]) {
+      if (h[q] === null) continue;
+      shapes.push({ type: "line", xref: "x", yref: "paper", x0: h[q], x1: h[q], y0: 0, y1: 1, line: { color: "#333", width: 1, dash: q === "p50" ? "dash" : "dot" } });
+      notes.push({ x: h[q], y: 1, xref: "x", yref, text: q, showarrow: false, yanchor: "bottom", font: { size: 10 } });
+    }
+    return { shapes, annotations: notes };
+  }
+  function drawHistograms(hists) {
+    if (!window.Plotly) return;
+    hists.forEach((h, i) => {
+      const el = $(i === 0 ? "unc-hist-production" : "unc-hist-cost");
+      const name = `${h.title} (${h.unit})`;
+      if (!h.counts.length) {
+        Plotly.purge(el);
+        el.innerHTML = `<p class="hint">${esc(name)}: no successful draw.</p>`;
+        return;
+      }
+      el.innerHTML = "";
+      const left = h.edges.slice(0, -1);
+      const widths = left.map((x, j) => h.edges[j + 1] - x);
+      Plotly.react(
+        el,
+        [
+          { type: "bar", x: left, y: h.counts, width: widths, offset: 0, name: "Draws", marker: { color: "rgba(26,95,180,0.6)" }, hovertemplate: "%{x}: %{y} draws<extra></extra>" },
+          { x: h.edges.slice(1), y: h.shares, name: "Cumulative share", yaxis: "y2", mode: "lines", line: { color: "#e66100", shape: "linear" }, hovertemplate: "≤ %{x}: %{y:.1%}<extra></extra>" },
+        ],
+        {
+          ...layout(name),
+          ...marks(h, "paper"),
+          bargap: 0,
+          xaxis: { title: { text: name } },
+          yaxis: { title: { text: "Draws" }, rangemode: "tozero" },
+          yaxis2: { title: { text: "Share of draws ≤ x" }, overlaying: "y", side: "right", range: [0, 1], tickformat: ".0%", showgrid: false },
+        },
+        PLOT_CONFIG,
+      );
+    });
+  }
+  function drawFailure(data) {
+    if (!window.Plotly) return;
+    const xs = data.profile.horizontal;
+    const probs = data.segments.map((s) => s.failure_probability);
+    const tl = data.labels.trail_length;
+    Plotly.react(
+      $("unc-failure-chart"),
+      [
+        { x: xs, y: data.profile.elevation, name: "Elevation (central)", mode: "lines+markers", line: { color: "#5e5c64", width: 3 }, hovertemplate: `%{x:.1f} ${tl}: %{y:.1f} ${tl}<extra></extra>` },
+        { x: xs, y: [...probs, probs[probs.length - 1]], name: "Draws failing on the segment", yaxis: "y2", mode: "lines", line: { shape: "hv", color: "#c01c28" }, fill: "tozeroy", fillcolor: "rgba(192,28,40,0.2)", hovertemplate: "%{y:.1%}<extra></extra>" },
+      ],
+      {
+        ...layout("Failure probability along the trail"),
+        xaxis: { title: { text: `Horizontal distance from the loading point (${tl})` } },
+        yaxis: { title: { text: `Elevation (${tl})` } },
+        yaxis2: { title: { text: "Draws failing on the segment" }, overlaying: "y", side: "right", rangemode: "tozero", tickformat: ".0%", showgrid: false },
+      },
+      PLOT_CONFIG,
+    );
+  }
+
+  // ------------------------------------------------------------------ sensitivity
+  async function runSensitivity() {
+    showProblem(null);
+    $("unc-sa-note").textContent = "Computing…";
+    const method = $("unc-method").value;
+    const samples = $("unc-samples").value.trim();
+    const body = request({ method, output: $("unc-output").value, seed: intOr("unc-sa-seed", 1) });
+    if (samples !== "" && method !== "oat") body.samples = Number(samples);
+    const r = await call("/api/sensitivity", body);
+    if (!r.ok) {
+      $("unc-sa-note").textContent = "";
+      showProblem(r.data);
+      return;
+    }
+    const s = r.data.result.sensitivity;
+    const o = r.data.output;
+    $("unc-sa-note").textContent = `${s.method}: ${s.rows.toLocaleString("en-US")} sample rows, ${pct(s.failure_share)} failing${s.note ? `; ${s.note}` : ""}.`;
+    $("unc-sa-out").hidden = false;
+    renderRanking(s, o);
+    drawRanking(s, o);
+  }
+  const KEYS = { oat: ["low", "high", "output_low", "output_high", "swing"], sobol: ["S1", "S1_conf", "ST", "ST_conf"], morris: ["mu_star", "mu_star_conf", "sigma", "mu"] };
+  function renderRanking(s, o) {
+    const keys = KEYS[s.method];
+    const head = keys.map((k) => `<th scope="col">${esc(k)}</th>`).join("");
+    const body = s.inputs
+      .map((row, i) => `<tr><td>${i + 1}</td><th scope="row">${esc(row.input)}</th>${keys.map((k) => `<td>${fmt(row[k], 4)}</td>`).join("")}</tr>`)
+      .join("");
+    $("unc-ranking").innerHTML = `<caption>${esc(o.title)}${o.unit ? ` (${esc(o.unit)})` : ""} at the central values: ${fmt(s.base, o.decimals)}</caption><thead><tr><th scope="col">Rank</th><th scope="col">Input</th>${head}</tr></thead><tbody>${body}</tbody>`;
+  }
+  function drawRanking(s, o) {
+    if (!window.Plotly) return;
+    const names = s.inputs.map((r) => r.input);
+    const label = `${o.title}${o.unit ? ` (${o.unit})` : ""}`;
+    let traces;
+    let axis;
+    if (s.method === "oat") {
+      const base = s.base ?? 0;
+      traces = [
+        { type: "bar", orientation: "h", y: names, x: s.inputs.map((r) => (r.output_low ?? base) - base), base, name: "Input at p5", marker: { color: "#1a5fb4" }, hovertemplate: "%{y}: %{base} → %{x:+}<extra>p5</extra>" },
+        { type: "bar", orientation: "h", y: names, x: s.inputs.map((r) => (r.output_high ?? base) - base), base, name: "Input at p95", marker: { color: "#e66100" }, hovertemplate: "%{y}: %{base} → %{x:+}<extra>p95</extra>" },
+      ];
+      axis = { title: { text: label } };
+    } else {
+      const [a, b] = s.method === "sobol" ? [["S1", "S1_conf"], ["ST", "ST_conf"]] : [["mu_star", "mu_star_conf"], ["sigma", null]];
+      const bar = ([k, conf], color) => ({
+        type: "bar",
+        orientation: "h",
+        y: names,
+        x: s.inputs.map((r) => r[k]),
+        name: k,
+        marker: { color },
+        error_x: conf ? { type: "data", array: s.inputs.map((r) => r[conf] ?? 0), visible: true } : undefined,
+      });
+      traces = [bar(a, "#1a5fb4"), bar(b, "#e66100")];
+      axis = { title: { text: s.method === "sobol" ? `Sobol' index of ${label}` : `Elementary effect on ${label} (per unit of quantile)` }, rangemode: "tozero" };
+    }
+    Plotly.react(
+      $("unc-tornado"),
+      traces,
+      { ...layout(s.method === "oat" ? "Tornado: each input at p5 and p95" : "Sensitivity ranking"), barmode: s.method === "oat" ? "overlay" : "group", xaxis: axis, yaxis: { autorange: "reversed", automargin: true } },
+      PLOT_CONFIG,
+    );
+  }
+
+  // ------------------------------------------------------------------ start
+  async function init() {
+    const section = $("uncertainty-section");
+    if (!section) return;
+    const r = await call("/api/uncertainty");
+    if (!r.ok) {
+      showProblem(r.data);
+      return;
+    }
+    OPTIONS = r.data;
+    $("unc-draws").max = String(OPTIONS.max_draws);
+    $("unc-method").innerHTML = OPTIONS.methods.map((m) => `<option value="${esc(m)}">${esc(m)}</option>`).join("");
+    $("unc-output").innerHTML = OPTIONS.quantities
+      .map((q) => `<option value="${esc(q)}"${q === "production_mbf_per_hour" ? " selected" : ""}>${esc(q)}</option>`)
+      .join("");
+    $("unc-add").addEventListener("click", () => addRow());
+    $("unc-rows").addEventListener("change", (ev) => {
+      if (ev.target.dataset.role === "dist") showParams(ev.target.closest(".unc-row"));
+    });
+    $("unc-rows").addEventListener("click", (ev) => {
+      const b = ev.target.closest("[data-role=remove]");
+      if (b) b.closest(".unc-row").remove();
+    });
+    $("unc-rows").addEventListener("focusin", (ev) => {
+      if (ev.target.dataset.role === "path") refreshPaths();
+    });
+    $("unc-mc-run").addEventListener("click", runMc);
+    $("unc-sa-run").addEventListener("click", runSensitivity);
+    section.dataset.ready = "true";
+  }
+  if (document.readyState === "loading") document.addEventListener("DOMContentLoaded", init);
+  else init();
+})();
