@@ -162,6 +162,9 @@ def test_bases_of_one_kind_and_segment_count_share_one_evaluation(tmp_path: Path
 def test_a_table_that_cannot_run_is_refused_whole() -> None:
     with pytest.raises(TableError, match="turn_wieght"):
         run_batch(pd.DataFrame({"operation.turn_wieght": [1]}), EXAMPLES / "cable_skidder.toml")
+    twice = pd.DataFrame([[1, 2]], columns=["operation.turn_weight"] * 2)
+    with pytest.raises(TableError, match="given twice"):
+        run_batch(twice, EXAMPLES / "cable_skidder.toml")
     with pytest.raises(TableError, match="no scenario"):
         run_batch(pd.DataFrame({"operation.turn_weight": [1]}))
 

@@ -79,6 +79,8 @@ def field_columns(table: pd.DataFrame) -> list[str]:
     naming every column that is no field path."""
     problems: list[str] = []
     paths: list[str] = []
+    twice = table.columns[table.columns.duplicated()].unique().tolist()
+    problems += [f"column {name}: given twice" for name in twice]
     for name in table.columns:
         if name == SCENARIO:
             continue
