@@ -88,6 +88,7 @@ PLAUSIBLE: dict[tuple[str, str], Range] = {
     ("operation", "operating_cost"): Range((20, 500)),
     ("operation", "weight_per_mbf"): Range((4_000, 20_000), (1_800, 9_000)),
     ("operation", "weight_per_ccf"): Range((2_500, 8_000), (1_100, 3_600)),
+    ("operation", "weight_per_m3"): Range((600, 3_000), (300, 1_400)),
     ("operation", "stopping_distance"): Range((3, 200), (1, 60)),
     ("segment", "distance"): Range((10, 5_000), (3, 1_500)),
     ("segment", "slope"): Range((-60, 60)),

@@ -1,5 +1,6 @@
 """The page's endpoints for numbers a forester can trust at a glance (issue 12).
 
+- ``GET /api/about``: the version, the limits note, the model's slip floor.
 - ``POST /api/check``: validation as you type. Always 200 (a scenario with problems is
   an answer, not an HTTP error, so the browser logs nothing): ``{"ok", "problems",
   "warnings"}``; the warnings are :mod:`skidpc.plausibility`'s, for a valid scenario.
@@ -29,15 +30,23 @@ from fastapi.responses import Response
 from pydantic import BaseModel, ConfigDict, Field
 from starlette.exceptions import HTTPException as StarletteHTTPException
 
+from .. import __version__
 from ..api import load
 from ..catalogue import Machine
 from ..compare import compare, machine_operation, with_machine
+from ..models.rut import MAX_ROUND_TRIPS
 from ..plausibility import plausibility_warnings
+from ..report import SLIP_FLOOR
 from ..scenario import ScenarioError
 from ..templates import KIND_MODELS, scenario_template
 from .middleware import ScenarioProblemError
 
 Units = Literal["us", "si"]
+#: The note every printed report carries (as the README's).
+LIMITS_NOTE = (
+    "SkidPC 2000's equations have not been field validated; neither has skidpc. "
+    "Read the results as a planner's estimate."
+)
 
 
 class MachineChoice(BaseModel):
@@ -91,6 +100,20 @@ def register(app: FastAPI, machines: dict[str, Machine]) -> None:
     def preset(name: str) -> dict[str, Any] | None:
         m = machines.get(name)
         return dict(m.vehicle) if m else None
+
+    about = {
+        "version": __version__,
+        "limits": LIMITS_NOTE,
+        "slip_floor_percent": 100 * SLIP_FLOOR,
+        "max_round_trips": MAX_ROUND_TRIPS,
+    }
+
+    @app.get("/api/about", summary="Version, the limits note and the model's display facts")
+    async def api_about() -> dict[str, Any]:
+        """What a printed report carries (version, the not-field-validated note) and what
+        the page marks in the grid: the model's slip floor (%) and the round trips the rut
+        analysis runs to."""
+        return about
 
     @app.post("/api/check", summary="Validate as you type: 200 with problems and warnings")
     async def api_check(request: Request) -> dict[str, Any]:

@@ -182,9 +182,20 @@
     FO("terminal_time", "Terminal time per turn", { hint: "hook, unhook, deck (forwarder: load + unload)" }),
     FO("delay", "Delays", { opt: true }),
     FO("operating_cost", "Operating cost"),
-    FO("weight_per_mbf", "Log weight per MBF"),
-    FO("weight_per_ccf", "Log weight per CCF"),
+    FO("weight_per_mbf", "Log weight per MBF", { opt: true, hint: "one log weight (per MBF, CCF or m³) is needed" }),
+    FO("weight_per_ccf", "Log weight per CCF", { opt: true }),
+    FO("weight_per_m3", "Log weight per m³", { opt: true, hint: "gives production in m³/hr and cost per m³" }),
+    FO("required_trips", "Round trips the trail must carry", { type: "int", opt: true, placeholder: "none", hint: "a segment whose rut limit comes first is a finding; needs a max rut depth on every segment" }),
   ];
+  // SI users think in m³: the page lists the m³ weight first in SI.
+  const WEIGHT_KEYS = ["weight_per_mbf", "weight_per_ccf", "weight_per_m3"];
+  function operationSpecs(u) {
+    if (u !== "si") return OPERATION;
+    const rest = OPERATION.filter((s) => !WEIGHT_KEYS.includes(s.key));
+    const at = OPERATION.findIndex((s) => s.key === WEIGHT_KEYS[0]);
+    const w = OPERATION.filter((s) => WEIGHT_KEYS.includes(s.key));
+    return [...rest.slice(0, at), w[2], w[0], w[1], ...rest.slice(at)];
+  }
   const SEG_COLS = [
     FS("distance", "Distance"),
     FS("slope", "Slope"),
@@ -211,7 +222,12 @@
     lastRun: null,
     stale: false,
     stash: {},
+    titleEdited: false,
+    compareSettings: {},
   };
+  // GET /api/about: version, the limits note, the model's slip floor (%).
+  let ABOUT = { version: "", limits: "", slip_floor_percent: null, max_round_trips: 500 };
+  let serverWarnings = [];
   let catalogue = [];
   let validity = "pending"; // pending | valid | invalid
   let serverErrors = [];
@@ -219,6 +235,7 @@
   let validateTimer = null;
   let validateSeq = 0;
   let busy = false;
+  let ready = false; // true once the page has its units, schema, catalogue and scenario
 
   const $ = (id) => document.getElementById(id);
   const clone = (o) => JSON.parse(JSON.stringify(o));
@@ -228,8 +245,8 @@
 
   function saveState() {
     try {
-      const { scenario, machine, machineEdited, compareSel, lastRun, stale, stash } = state;
-      localStorage.setItem(STORE_KEY, JSON.stringify({ scenario, machine, machineEdited, compareSel, lastRun, stale, stash }));
+      const { scenario, machine, machineEdited, compareSel, lastRun, stale, stash, titleEdited, compareSettings } = state;
+      localStorage.setItem(STORE_KEY, JSON.stringify({ scenario, machine, machineEdited, compareSel, lastRun, stale, stash, titleEdited, compareSettings }));
     } catch (e) {
       /* storage full or disabled: the page still works */
     }
@@ -284,17 +301,31 @@
   }
 
   // ------------------------------------------------------------------ number display
+  // A field's value as shown: 4 significant digits, whole numbers kept (9979.03 kg shows
+  // 9979, 2.41402 km/h shows 2.414); the field keeps the full value until it is edited,
+  // and its title gives it.
   function fmtInput(v) {
     if (typeof v !== "number" || !Number.isFinite(v)) return "";
     if (Number.isInteger(v)) return String(v);
     const digits = Math.floor(Math.log10(Math.abs(v))) + 1;
-    const dec = Math.min(12, Math.max(0, 6 - digits));
+    const dec = Math.min(12, Math.max(0, 4 - digits));
     return String(parseFloat(v.toFixed(dec)));
   }
+  // The full value (hover), as the scenario keeps it.
+  function fullInput(v) {
+    if (typeof v !== "number" || !Number.isFinite(v) || fmtInput(v) === String(v)) return "";
+    return String(v);
+  }
+  // A result as shown: `dec` decimals; a negative `dec` rounds to tens (forces, -1).
   function fmt(v, dec) {
     if (v === null || v === undefined || Number.isNaN(v)) return "—";
+    if (dec < 0) {
+      const step = 10 ** -dec;
+      return (Math.round(Number(v) / step) * step).toLocaleString("en-US", { maximumFractionDigits: 0 });
+    }
     return Number(v).toLocaleString("en-US", { minimumFractionDigits: dec, maximumFractionDigits: dec });
   }
+  const full = (v) => (typeof v === "number" && Number.isFinite(v) ? String(v) : "");
 
   // ------------------------------------------------------------------ API
   async function api(path, body, opts = {}) {
@@ -391,7 +422,7 @@
       control = `<select id="${esc(id)}" data-path="${esc(path)}" data-type="select" aria-describedby="${described}">${opts}</select>`;
     } else {
       const step = spec.type === "int" ? "1" : "any";
-      control = `<input type="number" inputmode="decimal" step="${step}" id="${esc(id)}" data-path="${esc(path)}" data-type="${spec.type || "num"}" data-opt="${spec.opt ? 1 : 0}" value="${esc(fmtInput(value))}" aria-describedby="${described}"${spec.opt ? ` placeholder="${esc(spec.placeholder || "default")}"` : ""}>`;
+      control = `<input type="number" inputmode="decimal" step="${step}" id="${esc(id)}" data-path="${esc(path)}" data-type="${spec.type || "num"}" data-opt="${spec.opt ? 1 : 0}" value="${esc(fmtInput(value))}" title="${esc(fullInput(value))}" aria-describedby="${described}"${spec.opt ? ` placeholder="${esc(spec.placeholder || "default")}"` : ""}>`;
     }
     return `<div class="field"><label for="${esc(id)}">${esc(spec.label)}${unit ? ` <span class="u">(${esc(unit)})</span>` : ""}</label>
       <div class="with-unit">${control}<span class="u" aria-hidden="true">${esc(unit)}</span></div>${hint}
@@ -449,7 +480,7 @@
         const cells = GEAR_COLS.map((c) => {
           const path = `vehicle.gears[${n}].${c.key}`;
           return `<td><label class="vh" for="f-${esc(path)}">Gear ${n} ${esc(c.label.toLowerCase())} (${esc(unitOf(c, u))})</label>
-            <input type="number" inputmode="decimal" step="any" id="f-${esc(path)}" data-path="${esc(path)}" data-type="num" value="${esc(fmtInput(g[c.key]))}" aria-describedby="m-${esc(path)}">
+            <input type="number" inputmode="decimal" step="any" id="f-${esc(path)}" data-path="${esc(path)}" data-type="num" value="${esc(fmtInput(g[c.key]))}" title="${esc(fullInput(g[c.key]))}" aria-describedby="m-${esc(path)}">
             <span class="msg" id="m-${esc(path)}"></span></td>`;
         }).join("");
         return `<tr id="row-vehicle.gears[${n}]"><th scope="row">${n}</th>${cells}
@@ -468,7 +499,7 @@ ${GEAR_COLS.map((c) => `<th scope="col">${esc(c.label)} <span class="u">${esc(un
     const op = state.scenario.operation || {};
     const u = units();
     const kind = state.scenario.vehicle.kind;
-    let html = `<div class="fields">${OPERATION.map((s) => fieldHtml(s, `operation.${s.key}`, op[s.key], u)).join("")}</div>`;
+    let html = `<div class="fields">${operationSpecs(u).map((s) => fieldHtml(s, `operation.${s.key}`, op[s.key], u)).join("")}</div>`;
     const braking = applying(OPERATION_BRAKING, kind);
     if (braking.length) html += groupHtml("Braking", braking, "operation", op, u, "operation.braking", "Give a stopping distance to check the brakes and limit the speed to what stops in time.");
     html += groupHtml("Rigid log (hold point)", OPERATION_RIGID, "operation", op, u, "operation.rigid", "Used with the rigid log model (Model above).");
@@ -511,7 +542,7 @@ ${GEAR_COLS.map((c) => `<th scope="col">${esc(c.label)} <span class="u">${esc(un
               .map(([v, l]) => `<option value="${esc(v)}"${val === v ? " selected" : ""}>${esc(l)}</option>`)
               .join("")}</select>`;
           } else {
-            control = `<input type="number" inputmode="decimal" step="any" id="f-${esc(path)}" data-path="${esc(path)}" data-type="num" data-opt="${c.opt ? 1 : 0}" data-col="${ci}" value="${esc(fmtInput(s[c.key]))}" aria-describedby="m-${esc(path)}"${c.key === "max_rut_depth" ? ' placeholder="none"' : ""}>`;
+            control = `<input type="number" inputmode="decimal" step="any" id="f-${esc(path)}" data-path="${esc(path)}" data-type="num" data-opt="${c.opt ? 1 : 0}" data-col="${ci}" value="${esc(fmtInput(s[c.key]))}" title="${esc(fullInput(s[c.key]))}" aria-describedby="m-${esc(path)}"${c.key === "max_rut_depth" ? ' placeholder="none"' : ""}>`;
           }
           return `<td>${lab}${control}<span class="msg" id="m-${esc(path)}"></span></td>`;
         }).join("");
@@ -612,6 +643,7 @@ ${GEAR_COLS.map((c) => `<th scope="col">${esc(c.label)} <span class="u">${esc(un
       if (ev.type === "change") switchKind(el.value);
       return;
     }
+    if (path === "title") state.titleEdited = true;
     // selects and check boxes on "change"; typed fields on "input" only (their "change" on
     // blur would re-validate and disable Run just as it is clicked)
     const onChange = el.tagName === "SELECT" || el.type === "checkbox";
@@ -637,6 +669,7 @@ ${GEAR_COLS.map((c) => `<th scope="col">${esc(c.label)} <span class="u">${esc(un
       $("stale").hidden = false;
     }
     if (maxLoadView) $("maxload-stale").hidden = false;
+    renderBar();
   }
   function defaultSegment(from) {
     const s = { distance: 100, slope: 0, cone_index: units() === "si" ? 1000 : 150, soil: "fine", traffic: "single", slash: 0 };
@@ -785,7 +818,7 @@ ${GEAR_COLS.map((c) => `<th scope="col">${esc(c.label)} <span class="u">${esc(un
   }
 
   // ------------------------------------------------------------------ kind, machine, units
-  async function loadMachine(name) {
+  async function loadMachine(name, quiet) {
     const r = await api(`/api/vehicles/${encodeURIComponent(name)}?units=${units()}`);
     if (!r.ok) {
       showProblem(r.data, "Catalogue machine");
@@ -801,42 +834,61 @@ ${GEAR_COLS.map((c) => `<th scope="col">${esc(c.label)} <span class="u">${esc(un
     state.scenario.vehicle = v;
     state.machine = name;
     state.machineEdited = false;
+    if (quiet) return true;
     renderVehicle();
     applyErrors();
     changed();
     status(`Loaded ${r.data.label || name}.`);
     return true;
   }
+  // Switching the kind never keeps the old machine: returning to a kind puts back what it
+  // had (its machine and operation, in the same units); a kind met for the first time
+  // loads its first catalogue machine and that kind's operation (GET /api/kind-defaults:
+  // the `skidpc new` template's, with the machine's hourly cost and payload), so a
+  // forwarder carries its load. The title follows unless the user has written one.
   async function switchKind(kind) {
-    const v = state.scenario.vehicle;
-    const old = v.kind;
+    const sc = state.scenario;
+    const old = sc.vehicle.kind;
     if (kind === old) return;
-    state.stash[family(old)] = { units: units(), vehicle: clone(v), machine: state.machine };
-    if (family(kind) === family(old)) {
-      v.kind = kind;
-      if (!catalogue.some((m) => m.name === state.machine && m.kind === kind)) state.machine = "";
-      return kindChanged(kind);
+    const byKind = (state.stash.kinds = state.stash.kinds || {});
+    byKind[old] = { units: units(), vehicle: clone(sc.vehicle), operation: clone(sc.operation), machine: state.machine, title: sc.title };
+    const back = byKind[kind];
+    if (back && back.units === units()) {
+      sc.vehicle = clone(back.vehicle);
+      sc.operation = clone(back.operation);
+      if (!state.titleEdited && typeof back.title === "string") sc.title = back.title;
+      state.machine = catalogue.some((m) => m.name === back.machine && m.kind === kind) ? back.machine : "";
+      return kindChanged(kind, false);
     }
-    const stash = state.stash[family(kind)];
-    if (stash && stash.units === units()) {
-      state.scenario.vehicle = { ...clone(stash.vehicle), kind };
-      state.machine = catalogue.some((m) => m.name === stash.machine && m.kind === kind) ? stash.machine : "";
-      return kindChanged(kind);
+    const r = await api(`/api/kind-defaults/${encodeURIComponent(kind)}?units=${units()}`);
+    if (!r.ok) {
+      $("f-vehicle.kind").value = old;
+      return showProblem(r.data, "Vehicle kind");
     }
-    const first = catalogue.find((m) => m.kind === kind);
-    if (first && (await loadMachine(first.name))) return kindChanged(kind);
-    const common = {};
-    for (const s of VEHICLE_COMMON) if (v[s.key] !== undefined) common[s.key] = v[s.key];
-    state.scenario.vehicle =
-      family(kind) === "tracked" ? { kind, ...common, track_type: "rigid", gears: [{ speed: 1.5, drawbar_pull: 10000 }] } : { kind, ...common, tires: {} };
+    const d = r.data;
+    const extras = {};
+    for (const s of [...OPERATION_BRAKING, ...OPERATION_RIGID]) if (sc.operation[s.key] !== undefined) extras[s.key] = sc.operation[s.key];
+    sc.operation = { ...d.scenario.operation, ...extras };
+    if (d.machine && (await loadMachine(d.machine, true))) return kindChanged(kind, true);
+    const v = clone(d.scenario.vehicle);
+    delete v.preset;
+    sc.vehicle = v;
     state.machine = "";
-    kindChanged(kind);
+    kindChanged(kind, true);
   }
-  function kindChanged(kind) {
+  function kindTitle(kind) {
+    const m = catalogue.find((c) => c.name === state.machine);
+    return `${m ? m.label : KIND_NAMES[kind] || kind} on this trail`;
+  }
+  function kindChanged(kind, retitle) {
     fitToKind(kind);
+    if (retitle && !state.titleEdited) state.scenario.title = kindTitle(kind);
+    $("f-title").value = state.scenario.title || "";
     renderKindFields();
+    renderOperation();
     applyErrors();
     changed();
+    status(`Vehicle kind: ${KIND_NAMES[kind] || kind}${state.machine ? ` — ${(catalogue.find((m) => m.name === state.machine) || {}).label || state.machine} loaded with its operation` : ""}.`);
   }
   // The paths whose presence depends on the vehicle kind: the vehicle's Part C tables and
   // the wheeled-only fields of [model], [operation] and [max_load].
@@ -914,11 +966,14 @@ ${GEAR_COLS.map((c) => `<th scope="col">${esc(c.label)} <span class="u">${esc(un
     const seq = ++validateSeq;
     validity = "pending";
     updateButtons();
-    const r = await api("/api/validate", state.scenario);
+    // POST /api/check answers 200 with the problems (no HTTP error, no console noise)
+    // and, for a valid scenario, the plausibility warnings.
+    const r = await api("/api/check", state.scenario);
     if (seq !== validateSeq) return;
-    if (r.ok) setServerErrors([]);
-    else if (r.status === 422) setServerErrors(problemText(r.data).errors.length ? problemText(r.data).errors : [problemText(r.data).detail]);
-    else {
+    if (r.ok && r.data && Array.isArray(r.data.problems)) {
+      serverWarnings = Array.isArray(r.data.warnings) ? r.data.warnings : [];
+      setServerErrors(r.data.problems.filter((e) => typeof e === "string"));
+    } else {
       setServerErrors([]);
       showProblem(r.data, "Validation");
       validity = "invalid";
@@ -988,16 +1043,49 @@ ${GEAR_COLS.map((c) => `<th scope="col">${esc(c.label)} <span class="u">${esc(un
       list.append(li);
     }
     $("error-summary").hidden = all.length === 0;
+    applyWarnings();
+  }
+  // Plausibility warnings (skidpc.plausibility): a valid scenario that is probably a slip
+  // (20 kPa tires in SI: "did you mean units = "us"?"), marked at the field and listed.
+  function applyWarnings() {
+    for (const el of document.querySelectorAll("[data-warn]")) el.removeAttribute("data-warn");
+    const list = $("warning-list");
+    list.innerHTML = "";
+    for (const w of serverWarnings) {
+      const t = errorTarget(String(w.message || ""));
+      const input = t.path && $("f-" + t.path);
+      if (input) input.dataset.warn = "true";
+      const li = document.createElement("li");
+      li.innerHTML = `<code class="code">${esc(w.code)}</code> ${esc(w.message)}${w.suggestion ? ` <span class="suggestion">— ${esc(w.suggestion)}</span>` : ""}`;
+      if (input) {
+        const b = document.createElement("button");
+        b.type = "button";
+        b.className = "link";
+        b.textContent = "Go to the field";
+        b.addEventListener("click", () => input.focus());
+        li.append(" ", b);
+      }
+      list.append(li);
+    }
+    $("warning-summary").hidden = serverWarnings.length === 0;
   }
   function updateButtons() {
-    const ok = validity === "valid" && !busy;
+    const ok = ready && validity === "valid" && !busy;
     for (const b of document.querySelectorAll(".needs-valid")) b.disabled = !ok;
+    $("save-toml").disabled = !ready || busy;
+    $("save-toml").textContent = validity === "invalid" ? "Save draft (TOML)" : "Save TOML";
     const n = state.compareSel.length;
     $("compare").disabled = !ok || n < 2 || n > 8;
     $("compare-note").textContent = n < 2 ? "Pick at least two machines." : n > 8 ? "Pick at most eight machines." : `${n} machines picked.`;
     const count = serverErrors.length + clientErrors.size;
-    $("validity").textContent =
-      validity === "pending" ? "Checking…" : validity === "valid" ? "The scenario is valid." : `${count} problem${count === 1 ? "" : "s"} — fix ${count === 1 ? "it" : "them"} to run.`;
+    const nw = serverWarnings.length;
+    $("validity").textContent = !ready
+      ? "Loading…"
+      : validity === "pending"
+        ? "Checking…"
+        : validity === "valid"
+          ? `The scenario is valid${nw ? ` (${nw} warning${nw === 1 ? "" : "s"} — see above)` : ""}.`
+          : `${count} problem${count === 1 ? "" : "s"} — fix ${count === 1 ? "it" : "them"} to run.`;
     $("validity").className = "validity " + validity;
   }
 
@@ -1087,13 +1175,21 @@ ${GEAR_COLS.map((c) => `<th scope="col">${esc(c.label)} <span class="u">${esc(un
         });
         div.append(b);
       }
+      if (d.code === RUT_SHORT) div.className = "diag error finding-diag";
       if (d.severity === "error" && d.segment != null && LOAD_ERRORS.has(d.code)) div.append(loadOffer(d.segment, run));
       dbox.append(div);
     }
     if (result.ok) {
       const ok = document.createElement("p");
-      ok.className = "ok";
-      ok.textContent = "OK — no errors.";
+      const warned = result.diagnostics.filter((d) => d.severity === "warning").length;
+      const short = [...rutShort(result)];
+      if (short.length) {
+        ok.className = "finding";
+        ok.textContent = `Runs, but the rut limit comes before the required round trips on segment${short.length === 1 ? "" : "s"} ${short.join(", ")}.`;
+      } else {
+        ok.className = warned ? "ok warned" : "ok";
+        ok.textContent = warned ? `OK — no errors; ${warned} warning${warned === 1 ? "" : "s"} above.` : "OK — no errors.";
+      }
       dbox.append(ok);
     }
 
@@ -1121,9 +1217,18 @@ ${GEAR_COLS.map((c) => `<th scope="col">${esc(c.label)} <span class="u">${esc(un
       }
       html += "</tr>";
     }
+    // Values shown to the table's decimals, the full value on hover; a slip at the
+    // model's floor (SkidPC 2000's 9.1 %) is marked and explained under the grid.
+    const floor = ABOUT.slip_floor_percent;
+    const atFloor = (row, v) => row.quantity.startsWith("Slip") && typeof v === "number" && floor != null && Math.abs(v - floor) < 1e-5;
+    let floorSeen = false;
     for (const row of report.grid) {
       html += `<tr><th scope="row">${esc(row.quantity)}</th><td class="unit">${esc(row.unit)}</td>`;
-      resultCol(row.values).forEach((v, j) => (html += `<td class="num ${colClass(j)}" data-col="${j + 1}">${esc(fmt(v, row.decimals))}</td>`));
+      resultCol(row.values).forEach((v, j) => {
+        const f = atFloor(row, v);
+        floorSeen = floorSeen || f;
+        html += `<td class="num ${colClass(j)}${f ? " floor" : ""}" data-col="${j + 1}" title="${esc(full(v))}${f ? " — the model's lowest slip" : ""}">${esc(fmt(v, row.decimals))}${f ? '<span class="mark" aria-hidden="true">†</span>' : ""}</td>`;
+      });
       html += "</tr>";
     }
     // the braking analysis (when the scenario gives a stopping distance): the governing
@@ -1141,22 +1246,27 @@ ${GEAR_COLS.map((c) => `<th scope="col">${esc(c.label)} <span class="u">${esc(un
       }
     }
     $("grid").innerHTML = html + "</tbody>";
+    $("grid-note").textContent = floorSeen
+      ? `† Slip ${fmt(floor, 1)} % is the model's floor (SkidPC 2000's slip search starts there): read it as ${fmt(floor, 1)} % or less.`
+      : "";
 
     // summary
     const srows = report.summary;
     $("summary").innerHTML = srows.length
       ? `<thead><tr><th scope="col">Quantity</th><th scope="col">Unit</th><th scope="col">Value</th></tr></thead><tbody>${srows
-          .map((row) => `<tr><th scope="row">${esc(row.quantity)}</th><td class="unit">${esc(row.unit)}</td><td class="num">${esc(fmt(row.value, row.decimals))}</td></tr>`)
+          .map((row) => `<tr><th scope="row">${esc(row.quantity)}</th><td class="unit">${esc(row.unit)}</td><td class="num" title="${esc(full(row.value))}">${esc(fmt(row.value, row.decimals))}</td></tr>`)
           .join("")}</tbody>`
       : `<tbody><tr><td>No production summary: the run stopped with an error.</td></tr></tbody>`;
 
     // rut
     const ml = report.labels.machine_length;
+    const short = rutShort(result);
     if (result.rut) {
       $("rut").innerHTML = `<thead><tr><th scope="col">Segment</th><th scope="col">Slash (${esc(fieldUnit("segment", "slash", scenario.units))})</th><th scope="col">Rut limit (${esc(ml)})</th><th scope="col">Round trips to limit</th><th scope="col">End rut depth (${esc(ml)})</th></tr></thead><tbody>${result.rut
         .map((r) => {
           const s = scenario.segment[r.index - 1] || {};
-          return `<tr><th scope="row">${r.index}</th><td class="num">${esc(fmt(s.slash ?? 0, 1))}</td><td class="num">${esc(fmt(s.max_rut_depth, 2))}</td><td class="num">${r.passes_exceed_limit ? "&gt; " : ""}${r.passes}</td><td class="num">${esc(fmt(r.end_rut_depth, 4))}</td></tr>`;
+          const bad = short.has(r.index);
+          return `<tr class="${bad ? "diag-error" : ""}"${bad ? ' data-short="true"' : ""}><th scope="row">${r.index}</th><td class="num">${esc(fmt(s.slash ?? 0, 1))}</td><td class="num">${esc(fmt(s.max_rut_depth, 1))}</td><td class="num${bad ? " diag-error" : ""}">${r.passes_exceed_limit ? "&gt; " : ""}${r.passes}${bad ? ' <span class="vh">(before the required round trips)</span>' : ""}</td><td class="num" title="${esc(full(r.end_rut_depth))}">${esc(fmt(r.end_rut_depth, 2))}</td></tr>`;
         })
         .join("")}</tbody>`;
     } else {
@@ -1165,7 +1275,36 @@ ${GEAR_COLS.map((c) => `<th scope="col">${esc(c.label)} <span class="u">${esc(un
     renderDiagnosticsInForm();
     renderCharts();
     renderPrintInputs();
+    renderBar();
   }
+  // The sticky action bar: Run, and the last run's turn time, production, cost and the
+  // fewest round trips to the rut limit (the first production and cost rows: m³ first in SI).
+  function renderBar() {
+    const out = $("bar-results");
+    const run = state.lastRun;
+    if (!run) {
+      out.textContent = "Not run yet.";
+      return;
+    }
+    const { report } = run;
+    const result = report.result;
+    const pick = (q) => report.summary.find((r) => r.quantity === q);
+    const item = (name, row) => (row ? `<span class="chip"><span class="chip-name">${esc(name)}</span> ${esc(fmt(row.value, row.decimals))} ${esc(row.unit)}</span>` : "");
+    let rut = "";
+    if (result.rut && result.rut.length) {
+      const worst = result.rut.reduce((a, b) => (b.passes < a.passes ? b : a));
+      const bad = rutShort(result).size > 0;
+      rut = `<span class="chip${bad ? " bad" : ""}"><span class="chip-name">Rut limit</span> ${worst.passes_exceed_limit ? "&gt; " : ""}${esc(worst.passes)} trips${worst.passes_exceed_limit ? "" : ` (seg ${esc(worst.index)})`}</span>`;
+    }
+    const err = result.diagnostics.find((d) => d.severity === "error");
+    out.innerHTML = result.ok
+      ? `${item("Turn", pick("Turn time"))}${item("Production", pick("Production"))}${item("Cost", pick("Cost"))}${rut}${state.stale ? '<span class="stale">out of date</span>' : ""}`
+      : `<span class="chip bad">Stopped: ${esc(err ? err.code : "error")}${err && err.segment ? ` at segment ${esc(err.segment)}` : ""}</span>`;
+  }
+  // Segments whose rut limit comes before the required round trips (the library's
+  // rut_limit_before_required_trips warnings): findings, error-coloured.
+  const RUT_SHORT = "rut_limit_before_required_trips";
+  const rutShort = (result) => new Set(result.diagnostics.filter((d) => d.code === RUT_SHORT && d.segment != null).map((d) => d.segment));
   function renderDiagnosticsInForm() {
     for (const tr of document.querySelectorAll(".seg-row")) tr.classList.remove("diag-error", "diag-warning");
     for (const el of document.querySelectorAll(".diag-note")) el.textContent = "";
@@ -1393,10 +1532,19 @@ ${GEAR_COLS.map((c) => `<th scope="col">${esc(c.label)} <span class="u">${esc(un
           hovertemplate: `limit ${fmt(lim, 2)} ${ml}<extra></extra>`,
         });
       }
+      // The chart stops near the limit: depth up to 1.5 × the largest limit, trips up to
+      // twice the most reached before a limit (all trips when no limit is reached).
+      const topLimit = Math.max(...limits);
+      const reached = (result.rut || []).filter((r) => !r.passes_exceed_limit).map((r) => r.passes);
+      const xMax = reached.length ? Math.min(maxN, Math.max(10, 2 * Math.max(...reached))) : maxN;
       Plotly.react(
         rutEl,
         traces,
-        { ...baseLayout("Rut depth against round trips"), xaxis: { title: { text: "Round trips" } }, yaxis: { title: { text: `Rut depth (${ml})` }, rangemode: "tozero" } },
+        {
+          ...baseLayout("Rut depth against round trips"),
+          xaxis: { title: { text: "Round trips" }, range: [1, xMax] },
+          yaxis: { title: { text: `Rut depth (${ml})` }, range: [0, 1.5 * topLimit] },
+        },
         PLOT_CONFIG,
       );
     } else {
@@ -1440,7 +1588,14 @@ ${GEAR_COLS.map((c) => `<th scope="col">${esc(c.label)} <span class="u">${esc(un
       [...OPERATION, ...applying(OPERATION_BRAKING, v.kind), ...OPERATION_RIGID].map((s) => item(s, sc.operation[s.key])),
     );
     const machine = catalogue.find((m) => m.name === state.machine);
-    $("print-inputs").innerHTML = `<h2>${esc(sc.title || "skidpc scenario")}</h2>
+    // The report's heading: date, version and the limits note; a report printed before a
+    // run says so instead of printing empty result headings.
+    const when = new Date().toISOString().slice(0, 16).replace("T", " ");
+    const run = state.lastRun;
+    const notRun = !run ? "Not run yet: these are the inputs only — run the scenario to print its results." : state.stale ? "The results below are from an earlier run of other inputs: run again before printing." : "";
+    $("print-inputs").innerHTML = `<p class="print-meta">Printed ${esc(when)} UTC by skidpc ${esc(ABOUT.version)}. ${esc(ABOUT.limits)}</p>
+      ${notRun ? `<p class="print-meta print-warn">${esc(notRun)}</p>` : ""}
+      <h2>${esc(sc.title || "skidpc scenario")}</h2>
       <p class="caption">${esc(KIND_NAMES[v.kind] || v.kind)}${machine ? " — " + esc(machine.label) : ""}, ${u.toUpperCase()} units</p>
       <div class="print-cols"><section class="print-vehicle"><h3>Vehicle</h3><dl>${specs.join("")}</dl></section>
       <section><h3>Operation</h3><dl>${ops.join("")}</dl></section>
@@ -1453,45 +1608,78 @@ ${GEAR_COLS.map((c) => `<th scope="col">${esc(c.label)} <span class="u">${esc(un
   }
 
   // ------------------------------------------------------------------ compare
+  // POST /api/compare/machines: each machine at its own hourly cost and turn weight (the
+  // catalogue's estimates until edited in the table's first rows); "> 500" and the best
+  // marks come from the server, never ranked here.
   async function runCompare() {
     const presets = state.compareSel.slice();
     busy = true;
     updateButtons();
     status("Comparing…");
     try {
-      const r = await api("/api/compare", { scenario: state.scenario, presets, units: units() });
+      const machines = presets.map((p) => ({ preset: p, ...(state.compareSettings[p] || {}) }));
+      const r = await api("/api/compare/machines", { scenario: state.scenario, machines, units: units() });
       if (!r.ok) {
         showProblem(r.data, "Compare");
         status("The comparison failed.");
         return;
       }
-      const d = r.data;
-      const name = (n) => (catalogue.find((m) => m.name === n) || {}).label || n;
-      let html = `<caption>${esc(state.scenario.title || "This trail")} with ${d.machines.length} catalogue machines (★ best)</caption><thead><tr><th scope="col">Quantity</th><th scope="col">Unit</th>${d.machines
-        .map((m) => `<th scope="col" title="${esc(m)}">${esc(name(m))}</th>`)
-        .join("")}</tr></thead><tbody>`;
-      html += `<tr><th scope="row">Run</th><td></td>${d.results
-        .map((res) => {
-          const e = res.diagnostics.find((x) => x.severity === "error");
-          return `<td class="${res.ok ? "" : "diag-error"}">${res.ok ? "OK" : `<span class="code" title="${esc(e ? e.message : "")}">${esc(e ? e.code : "error")}</span>${e && e.segment ? ` (seg ${e.segment})` : ""}`}</td>`;
-        })
-        .join("")}</tr>`;
-      for (const row of d.rows) {
-        const dec = row.unit === "trips" ? 0 : row.unit.startsWith("$") ? 2 : 4;
-        html += `<tr><th scope="row">${esc(row.quantity)}</th><td class="unit">${esc(row.unit)}</td>${row.values
-          .map((v, i) => {
-            const best = row.best.includes(d.machines[i]);
-            return `<td class="num${best ? " best" : ""}">${esc(fmt(v, dec))}${best ? ' <span aria-hidden="true">★</span><span class="vh">(best)</span>' : ""}</td>`;
-          })
-          .join("")}</tr>`;
-      }
-      $("compare-table").innerHTML = html + "</tbody>";
-      $("compare-section").classList.add("has-results");
+      renderCompare(r.data);
       status("Comparison complete.");
     } finally {
       busy = false;
       updateButtons();
     }
+  }
+  function renderCompare(d) {
+    const u = units();
+    const name = (n) => (catalogue.find((m) => m.name === n) || {}).label || n;
+    const setting = (key, label, unit) => {
+      const cells = d.machines
+        .map((m, i) => {
+          const st = d.settings[i] || {};
+          const id = `cmp-${key}-${i}`;
+          const est = (st.origin || {})[key] === "catalogue estimate";
+          return `<td class="num setting"><label class="vh" for="${esc(id)}">${esc(label)} of ${esc(name(m))} (${esc(unit)})</label><input type="number" inputmode="decimal" step="any" min="0" id="${esc(id)}" data-cmp-key="${esc(key)}" data-cmp-machine="${esc(m)}" value="${esc(fmtInput(st[key]))}" title="${esc(full(st[key]))}">${est ? '<span class="tag" title="the catalogue\'s estimate: edit it for your own figure">est.</span>' : ""}</td>`;
+        })
+        .join("");
+      return `<tr class="settings"><th scope="row">${esc(label)}</th><td class="unit">${esc(unit)}</td>${cells}</tr>`;
+    };
+    let html = `<caption>${esc(state.scenario.title || "This trail")} with ${d.machines.length} catalogue machines, each at its own cost and turn weight (★ best)</caption><thead><tr><th scope="col">Quantity</th><th scope="col">Unit</th>${d.machines
+      .map((m) => `<th scope="col" class="machine" title="${esc(m)}">${esc(name(m))}</th>`)
+      .join("")}</tr></thead><tbody>`;
+    html += setting("operating_cost", "Operating cost", kindLabel("cost", u));
+    html += setting("turn_weight", "Turn weight", kindLabel("weight", u));
+    html += `<tr><th scope="row">Run</th><td></td>${d.results
+      .map((res) => {
+        const e = res.diagnostics.find((x) => x.severity === "error");
+        return `<td class="${res.ok ? "" : "diag-error"}">${res.ok ? "OK" : `<span class="code" title="${esc(e ? e.message : "")}">${esc(e ? e.code : "error")}</span>${e && e.segment ? ` (seg ${e.segment})` : ""}`}</td>`;
+      })
+      .join("")}</tr>`;
+    for (const row of d.rows) {
+      html += `<tr><th scope="row">${esc(row.quantity)}</th><td class="unit">${esc(row.unit)}</td>${row.values
+        .map((v, i) => {
+          const best = row.best.includes(d.machines[i]);
+          const text = (row.texts || [])[i] ?? fmt(v, 2);
+          return `<td class="num${best ? " best" : ""}" title="${esc(full(v))}">${esc(text)}${best ? ' <span aria-hidden="true">★</span><span class="vh">(best)</span>' : ""}</td>`;
+        })
+        .join("")}</tr>`;
+    }
+    $("compare-table").innerHTML = html + "</tbody>";
+    $("compare-winner").textContent = d.winner || "";
+    $("compare-section").classList.add("has-results");
+  }
+  function onCompareSetting(ev) {
+    const el = ev.target;
+    if (!el.dataset || !el.dataset.cmpKey) return;
+    const m = el.dataset.cmpMachine;
+    const v = el.value.trim() === "" ? undefined : Number(el.value);
+    const cur = { ...(state.compareSettings[m] || {}) };
+    if (v === undefined || !Number.isFinite(v) || v < 0) delete cur[el.dataset.cmpKey];
+    else cur[el.dataset.cmpKey] = v;
+    state.compareSettings[m] = cur;
+    saveState();
+    $("compare-note").textContent = "Settings changed — press Compare to run again.";
   }
 
   // ------------------------------------------------------------------ files
@@ -1507,11 +1695,15 @@ ${GEAR_COLS.map((c) => `<th scope="col">${esc(c.label)} <span class="u">${esc(un
     setTimeout(() => URL.revokeObjectURL(url), 10000);
   }
   const slug = (s) => (s || "scenario").toLowerCase().replace(/[^a-z0-9]+/g, "-").replace(/^-+|-+$/g, "").slice(0, 60) || "scenario";
+  // A valid scenario saves as it runs; one with problems saves as a draft (POST
+  // /api/draft/toml: the problems as comments at the top), to finish later.
   async function saveToml() {
-    const r = await api("/api/export/toml", state.scenario, { blob: true });
+    const draft = validity !== "valid";
+    const r = await api(draft ? "/api/draft/toml" : "/api/export/toml", state.scenario, { blob: true });
     if (!r.ok) return showProblem(r.data, "Save");
-    download(r.blob, `${slug(state.scenario.title)}.toml`);
-    status("Scenario saved as TOML.");
+    download(r.blob, `${slug(state.scenario.title)}${draft ? "-draft" : ""}.toml`);
+    const n = serverErrors.length + clientErrors.size;
+    status(draft ? `Draft saved as TOML with ${n} problem${n === 1 ? "" : "s"} listed at the top.` : "Scenario saved as TOML.");
   }
   async function exportXlsx() {
     const r = await api("/api/export/xlsx", { scenario: state.scenario, units: units() }, { blob: true });
@@ -1531,10 +1723,13 @@ ${GEAR_COLS.map((c) => `<th scope="col">${esc(c.label)} <span class="u">${esc(un
     } catch (e) {
       return showProblem({ title: "Cannot read the file", detail: "the browser could not read it" }, "Open");
     }
-    const r = await api("/api/import/toml", text);
+    // POST /api/draft/open: the file's scenario and its problems; a file with bad values
+    // opens with them marked (only text that is neither TOML nor JSON is refused).
+    const r = await api("/api/draft/open", text);
     if (!r.ok) return showProblem(r.data, `Open ${file.name}`);
+    const raw = r.data.scenario;
+    if (!r.data.ok) return openWithProblems(raw, r.data.problems, file.name);
     // the full scenario (preset merged, defaults filled), in the file's own units
-    const raw = r.data;
     const c = await api("/api/convert", { scenario: raw, units: raw.units === "si" ? "si" : "us" });
     if (!c.ok) return showProblem(c.data, `Open ${file.name}`);
     const sc = c.data;
@@ -1542,6 +1737,7 @@ ${GEAR_COLS.map((c) => `<th scope="col">${esc(c.label)} <span class="u">${esc(un
     if (sc.vehicle) delete sc.vehicle.preset;
     state.scenario = sc;
     state.machineEdited = false;
+    state.titleEdited = true;
     state.lastRun = null;
     state.stale = false;
     state.stash = {};
@@ -1553,10 +1749,40 @@ ${GEAR_COLS.map((c) => `<th scope="col">${esc(c.label)} <span class="u">${esc(un
     scheduleValidate();
     status(`Opened ${file.name}.`);
   }
+  function openWithProblems(raw, problems, name) {
+    const obj = (o) => (o && typeof o === "object" && !Array.isArray(o) ? o : {});
+    const sc = { ...raw, units: raw.units === "si" ? "si" : "us", vehicle: obj(raw.vehicle), operation: obj(raw.operation) };
+    sc.segment = Array.isArray(raw.segment) && raw.segment.length ? raw.segment.map(obj) : [{}];
+    if (!KIND_NAMES[sc.vehicle.kind]) sc.vehicle.kind = "rubber_tired_skidder";
+    if (family(sc.vehicle.kind) === "wheeled") sc.vehicle.tires = obj(sc.vehicle.tires);
+    else if (!Array.isArray(sc.vehicle.gears)) sc.vehicle.gears = [{}];
+    state.machine = typeof sc.vehicle.preset === "string" ? sc.vehicle.preset : "";
+    state.scenario = sc;
+    state.machineEdited = false;
+    state.titleEdited = true;
+    state.lastRun = null;
+    state.stale = false;
+    state.stash = {};
+    clientErrors.clear();
+    showProblem(null);
+    renderAll();
+    hideResults();
+    saveState();
+    setServerErrors(problems);
+    validity = "invalid";
+    updateButtons();
+    status(`Opened ${name} with ${problems.length} problem${problems.length === 1 ? "" : "s"} marked — fix them to run.`);
+  }
+  // "Load example" replaces the form at once and offers to undo it (the form as it was,
+  // edits included, comes back with Undo).
+  let undoState = null;
   async function loadExample() {
     const r = await api("/static/example.json");
     if (!r.ok) return showProblem(r.data, "Example");
+    const same = JSON.stringify(r.data) === JSON.stringify(state.scenario);
+    undoState = same ? null : clone({ ...state, lastRun: null });
     state.scenario = r.data;
+    state.titleEdited = false;
     state.machine = "";
     state.machineEdited = false;
     state.lastRun = null;
@@ -1567,7 +1793,27 @@ ${GEAR_COLS.map((c) => `<th scope="col">${esc(c.label)} <span class="u">${esc(un
     hideResults();
     saveState();
     scheduleValidate();
-    status("Example loaded.");
+    status(same ? "The example is already loaded, ready to run." : "Example loaded, ready to run.");
+    showUndo(!same);
+  }
+  function showUndo(show) {
+    const box = $("undo-bar");
+    box.hidden = !show;
+    if (show) $("undo-example").focus();
+  }
+  function undoExample() {
+    if (!undoState) return;
+    const { scenario, machine, machineEdited, compareSel, stash, titleEdited, compareSettings } = undoState;
+    state = { ...state, scenario, machine, machineEdited, compareSel, stash, titleEdited, compareSettings, lastRun: null, stale: false };
+    undoState = null;
+    clientErrors.clear();
+    renderAll();
+    renderCompareList();
+    hideResults();
+    saveState();
+    scheduleValidate();
+    showUndo(false);
+    status("Your scenario is back.");
   }
 
   // ------------------------------------------------------------------ start
@@ -1615,11 +1861,14 @@ ${GEAR_COLS.map((c) => `<th scope="col">${esc(c.label)} <span class="u">${esc(un
       updateButtons();
     });
     $("run").addEventListener("click", run);
+    $("compare-table").addEventListener("change", onCompareSetting);
     $("compare").addEventListener("click", runCompare);
     $("save-toml").addEventListener("click", saveToml);
     $("export-xlsx").addEventListener("click", exportXlsx);
     $("open-file").addEventListener("change", openFile);
     $("load-example").addEventListener("click", loadExample);
+    $("undo-example").addEventListener("click", undoExample);
+    $("undo-dismiss").addEventListener("click", () => showUndo(false));
     $("print").addEventListener("click", () => window.print());
     window.addEventListener("beforeprint", () => {
       renderPrintInputs();
@@ -1627,7 +1876,8 @@ ${GEAR_COLS.map((c) => `<th scope="col">${esc(c.label)} <span class="u">${esc(un
     });
     window.addEventListener("afterprint", () => resizeCharts(false));
 
-    const [f, v, sch] = await Promise.all([api("/api/fields"), api("/api/vehicles"), api("/api/schema")]);
+    const [f, v, sch, about] = await Promise.all([api("/api/fields"), api("/api/vehicles"), api("/api/schema"), api("/api/about")]);
+    if (about.ok && about.data) ABOUT = { ...ABOUT, ...about.data };
     if (f.ok && f.data && f.data.fields && f.data.labels) UNITS = f.data;
     else showProblem(f.data, "Units");
     if (sch.ok && sch.data && sch.data.$defs) SCHEMA = sch.data;
@@ -1635,7 +1885,7 @@ ${GEAR_COLS.map((c) => `<th scope="col">${esc(c.label)} <span class="u">${esc(un
     catalogue = v.ok && Array.isArray(v.data) ? v.data : [];
     if (!v.ok) showProblem(v.data, "Catalogue");
     const saved = loadState();
-    if (saved) state = { ...state, ...saved, stash: saved.stash || {} };
+    if (saved) state = { ...state, ...saved, stash: saved.stash || {}, compareSettings: saved.compareSettings || {} };
     else {
       const ex = await api("/static/example.json");
       if (!ex.ok) {
@@ -1649,8 +1899,13 @@ ${GEAR_COLS.map((c) => `<th scope="col">${esc(c.label)} <span class="u">${esc(un
     renderCompareList();
     renderPrintInputs();
     if (state.lastRun) renderResults();
+    ready = true;
     await validateNow();
     document.body.dataset.ready = "true";
+    $("loading").hidden = true;
+    if (!saved && validity === "valid") status("The bundled example is loaded and ready: press Run to see its results.");
+    else if (saved) status("Your scenario from the last visit is loaded.");
+    renderBar();
   }
   // The page's panels (terrain.js, uncertainty.js): read the scenario, its units, replace the profile.
   window.skidpc = { scenario: () => (state.scenario ? clone(state.scenario) : null), units: () => units(), setSegments: (segs) => { state.scenario.segment = clone(segs); profileChanged(); } };
