@@ -33,6 +33,7 @@ MAX_UPLOAD_BYTES = UPLOAD_ENDPOINTS[PATH]
 FILE_FIELDS = ("gpx", "line", "dem", "cone_index_raster")
 #: Fields of one form, at most.
 MAX_FIELDS = 40
+UPLOAD_TITLE = "Invalid upload"
 
 
 def profile_answer(files: Mapping[str, tuple[str | None, bytes]], form: Mapping[str, str]) -> bytes:
@@ -56,19 +57,23 @@ async def read_form(request: Request) -> tuple[dict[str, tuple[str | None, bytes
         for key in set(form.keys()):
             values = form.getlist(key)
             if len(values) > 1:
-                raise ScenarioProblemError([f"{key}: given {len(values)} times; give it once"])
+                raise ScenarioProblemError(
+                    [f"{key}: given {len(values)} times; give it once"], 422, UPLOAD_TITLE
+                )
             value = values[0]
             if isinstance(value, UploadFile):
                 if key not in FILE_FIELDS:
                     raise ScenarioProblemError(
-                        [f"{key}: not a file field (files: {', '.join(FILE_FIELDS)})"]
+                        [f"{key}: not a file field (files: {', '.join(FILE_FIELDS)})"],
+                        422,
+                        UPLOAD_TITLE,
                     )
                 content = await value.read()
                 if content or value.filename:
                     files[key] = (value.filename, content)
-            elif key in FILE_FIELDS:
-                raise ScenarioProblemError([f"{key}: give a file"])
-            elif value != "":
+            elif key in FILE_FIELDS and value != "":  # an empty file input is no file
+                raise ScenarioProblemError([f"{key}: give a file"], 422, UPLOAD_TITLE)
+            elif value != "" and key not in FILE_FIELDS:
                 fields[key] = value
     finally:
         await form.close()
