@@ -17,6 +17,7 @@ from typer.testing import CliRunner
 from skidpc.analysis import run
 from skidpc.catalogue import load_catalogue
 from skidpc.cli import app
+from skidpc.plausibility import plausibility_warnings
 from skidpc.scenario import load_scenario
 
 from .conftest import CASES, EXAMPLES, load_toml
@@ -56,8 +57,13 @@ def test_new_template_runs(tmp_path: Path, kind: str, units: str) -> None:
     assert r.exit_code == 0, r.output
     text = out.read_text()
     assert f'kind = "{kind}"' in text
-    assert ("[psi]" if units == "us" else "[kPa]") in text  # the unit beside cone_index
-    assert run(load_scenario(out)).ok
+    assert ("in psi;" if units == "us" else "in kPa;") in text  # the unit beside cone_index
+    # plain words: no "None", the unit of the cost, the allowed soils and traffic
+    assert "None" not in text and "in $/hr; required" in text
+    assert '"fine" or "coarse"' in text and '"single" or "multiple"' in text
+    sc = load_scenario(out)
+    assert run(sc).ok
+    assert plausibility_warnings(sc) == []  # the template's values are plausible
 
 
 def test_new_refuses_to_overwrite(tmp_path: Path) -> None:

@@ -122,6 +122,8 @@ _OPERATION = {
     "weight_per_mbf": 12000,
     "weight_per_ccf": 6000,
 }
+#: 900 kg of logs per m³ (green conifer logs), in lb: the SI template's weight_per_m3.
+WEIGHT_PER_M3_LB = 900 / 0.45359237
 _SEGMENTS = [
     {
         "distance": 300,
@@ -160,53 +162,93 @@ _MAX_LOAD = {
 _TRACKED_NOT = {"traction", "stopping_distance", "reaction_time", *list(_MAX_LOAD)[2:]}
 
 
+def _round(v: float, system: UnitSystem) -> float:
+    """A converted example value as a person writes it: 4 significant digits in SI
+    (16,330 kg, not 16,329.3), as given in US units."""
+    if system == "us" or v == 0:
+        return round(v, 4)
+    from math import floor, log10
+
+    return float(round(v, 3 - floor(log10(abs(v)))))
+
+
 def _value(v: Any) -> str:
     if isinstance(v, bool):
         return "true" if v else "false"
     if isinstance(v, str):
         return json.dumps(v)
     if isinstance(v, float):
-        return f"{v:.6g}"
+        return f"{v:.6g}" if v != int(v) or abs(v) < 1e6 else str(int(v))
     return str(v)
 
 
+#: Plain words for fields whose schema description is short or absent (docs/scenario.md).
+FIELD_NOTES: dict[tuple[str, str], str] = {
+    ("segment", "soil"): "soil texture; used by tracked machines (fine- or coarse-grained "
+    "soil curves), accepted and ignored for wheeled ones",
+    ("segment", "traffic"): "traffic on the trail; tracked machines on fine soil: the "
+    "vehicle cone index for 1 pass (single) or 50 passes (multiple)",
+    ("operation", "butt_first"): "logs skidded butt first (true) or top first (false)",
+    ("operation", "arch"): "an arch or fairlead lifts the log ends (skidders); ignored for "
+    "forwarders and clambunks",
+    ("operation", "skid_resistance"): "coefficient of skidding resistance of the dragged "
+    "logs (arch log model); 0 means the default",
+    ("operation", "workpace"): "the operator's pace, in % of the modelled optimum",
+    ("operation", "delay"): "delays, in % of the turn time",
+    ("operation", "operating_cost"): "machine and operator cost per productive hour",
+    ("tires", "ply_rating"): "ply rating of the tire (a number, no unit)",
+}
+
+
+def _number(v: float) -> str:
+    return f"{v:,.10g}"
+
+
 def _allowed(model: type[BaseModel], name: str) -> str:
-    """The values a field takes, from its metadata: ``"all" | "rear"``, ``(0, 0.5]``."""
+    """The values a field takes, in words: ``"all", "rear" or "front"``, ``more than 0
+    and at most 0.5``."""
     spec = field_spec(model, name)
     if spec.type == "literal":
-        return " | ".join(_value(c) for c in spec.choices)
-    low = "" if spec.gt is None and spec.ge is None else "(" if spec.gt is not None else "["
-    high = "" if spec.lt is None and spec.le is None else ")" if spec.lt is not None else "]"
-    lo = spec.gt if spec.gt is not None else spec.ge
-    hi = spec.lt if spec.lt is not None else spec.le
-    whole = ", whole number" if spec.type == "int" else ""
-    if low and high:
-        return f"{low}{lo:g}, {hi:g}{high}{whole}"
-    if low:
-        return f"{'>' if low == '(' else '≥'} {lo:g}{whole}"
-    if high:
-        return f"{'<' if high == ')' else '≤'} {hi:g}{whole}"
-    return ""
+        choices = [_value(c) for c in spec.choices]
+        return ", ".join(choices[:-1]) + f" or {choices[-1]}" if len(choices) > 1 else choices[0]
+    words = []
+    if spec.gt is not None:
+        words.append(f"more than {_number(spec.gt)}")
+    elif spec.ge is not None:
+        words.append(f"at least {_number(spec.ge)}")
+    if spec.lt is not None:
+        words.append(f"less than {_number(spec.lt)}")
+    elif spec.le is not None:
+        words.append(f"at most {_number(spec.le)}")
+    text = " and ".join(words)
+    if spec.type == "int":
+        text = f"a whole number{', ' + text if text else ''}"
+    return text
 
 
 def _doc(model: type[BaseModel], name: str, system: UnitSystem, section: str) -> str:
+    """``in kg; required; more than 0 and at most 500,000: empty machine weight``."""
     info = model.model_fields[name]
-    text = info.description or ""
+    text = FIELD_NOTES.get((section, name)) or info.description or ""
     if "[" in text:  # "… [in | cm]" → the chosen system's unit
         text = text[: text.index("[")].rstrip()
     if (section, name) in IMPLIED_DEFAULTS and "; absent:" in text:  # said as the default
         text = text[: text.index("; absent:")]
     kind = FIELD_QUANTITIES.get((section, name))
-    unit = f" [{label(kind, system)}]" if kind else ""
+    unit = label(kind, system) if kind else ""
     required = info.is_required()
     default = IMPLIED_DEFAULTS.get((section, name), info.default)
-    parts = ["required" if required else "optional"]
-    if not required and default is not None:
-        parts.append(f"default {_value(default)}")
+    parts = [f"in {'inches' if unit == 'in' else unit}"] if unit else []
+    if required:
+        parts.append("required")
+    elif default is not None and not isinstance(default, list):
+        parts.append(f"optional, default {_value(default)}")
+    else:
+        parts.append("optional, may be left out")
     allowed = _allowed(model, name)
     if allowed:
-        parts.append(f"allowed {allowed}")
-    return "; ".join(parts) + unit + (f": {text}" if text else "")
+        parts.append(allowed)
+    return "; ".join(parts) + (f": {text}" if text else "")
 
 
 def _lines(
@@ -224,7 +266,7 @@ def _lines(
         v = values[name]
         kind = FIELD_UNITS.get((section, name))
         if kind and isinstance(v, int | float) and not isinstance(v, bool):
-            v = round(input_from_us(float(v), kind, system), 4)
+            v = _round(input_from_us(float(v), kind, system), system)
         prefix = "# " if commented else ""
         out.append(
             f"{prefix}{name} = {_value(v)}".ljust(34) + f"# {_doc(model, name, system, section)}"
@@ -286,6 +328,9 @@ def scenario_template(
             }
         )
         operation.pop("arch")
+    if system == "si":  # SI users think in m3: the weight per m3 first, MBF and CCF after
+        weights = {k: operation.pop(k) for k in ("weight_per_mbf", "weight_per_ccf")}
+        operation.update({"weight_per_m3": WEIGHT_PER_M3_LB, **weights})
     lines += ["", "[operation]"]
     lines += _lines(Operation, operation, "operation", system)
     lines += _extension_operation(kind, float(operation["log_length"]), system)
