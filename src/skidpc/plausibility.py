@@ -195,7 +195,7 @@ def combination_warnings(sc: Scenario) -> list[Diagnostic]:
     if kind == "forwarder" and op.arch:
         found.append(
             (
-                "a forwarder has no arch or fairlead: operation.arch = true",
+                "a forwarder has no arch or fairlead: operation.arch = true is ignored",
                 "set operation.arch = false",
             )
         )

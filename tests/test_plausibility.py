@@ -1,0 +1,127 @@
+"""Plausibility warnings (skidpc.plausibility): valid values that are probably slips."""
+
+from __future__ import annotations
+
+import json
+import tomllib
+from importlib import resources
+from pathlib import Path
+
+import pytest
+
+import skidpc
+from skidpc.catalogue import load_catalogue
+from skidpc.plausibility import PLAUSIBLE, plausibility_warnings
+from skidpc.scenario import FIELD_QUANTITIES
+from skidpc.templates import KIND_MODELS, scenario_template
+from skidpc.units import input_from_us
+
+EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
+EXAMPLE = json.loads(
+    (resources.files("skidpc.web") / "static" / "example.json").read_text(encoding="utf-8")
+)
+
+
+def codes(sc: skidpc.Scenario) -> list[str]:
+    return [d.code for d in plausibility_warnings(sc)]
+
+
+@pytest.mark.parametrize("path", sorted(EXAMPLES.glob("*.toml")), ids=lambda p: p.name)
+def test_the_examples_are_plausible(path: Path) -> None:
+    if "unit" in path.stem:
+        pytest.skip("a sale-unit file, not a scenario")
+    assert plausibility_warnings(skidpc.load(path)) == []
+
+
+@pytest.mark.parametrize("name", sorted(load_catalogue()))
+def test_every_catalogue_machine_is_plausible(name: str) -> None:
+    m = load_catalogue()[name]
+    raw = tomllib.loads(scenario_template(m.kind, "us"))
+    raw["vehicle"] = dict(m.vehicle)
+    raw["operation"].update(m.operation)
+    assert plausibility_warnings(skidpc.load(raw)) == []
+
+
+def test_us_numbers_in_an_si_file_ask_did_you_mean() -> None:
+    # the issue's slip: units = "si" with 20 (psi) tires and a 150 (psi) cone index
+    sc = skidpc.load(EXAMPLES / "cable_skidder_si.toml").replace(
+        {"vehicle.tires.front_inflation": 20, "segment[1].cone_index": 150}
+    )
+    found = plausibility_warnings(sc)
+    assert [d.code for d in found] == ["implausible_value", "implausible_value"]
+    tire, cone = found
+    assert tire.segment is None and cone.segment == 1
+    assert tire.message.startswith("vehicle.tires.front_inflation = 20 kPa")
+    assert "70 to 400 kPa" in tire.message
+    assert 'did you mean units = "us"?' in tire.message and "20 psi is plausible" in tire.message
+    assert (
+        cone.message.startswith("segment[1].cone_index = 150 kPa")
+        and "did you mean" in cone.message
+    )
+    assert all(d.severity == "warning" for d in found)
+
+
+def test_si_numbers_in_a_us_file_ask_did_you_mean() -> None:
+    sc = skidpc.load(EXAMPLE).replace({"vehicle.tires.rear_inflation": 150})
+    (d,) = plausibility_warnings(sc)
+    assert "rear_inflation = 150 psi" in d.message and 'units = "si"' in d.message
+
+
+def test_a_value_implausible_in_both_systems_names_the_range_only() -> None:
+    sc = skidpc.load(EXAMPLE).replace({"operation.terminal_time": 400})
+    (d,) = plausibility_warnings(sc)
+    assert (
+        d.message == "operation.terminal_time = 400 min is outside the plausible range 2 to 90 min"
+    )
+    assert "did you mean" not in d.message
+
+
+def test_zero_meaning_the_default_is_not_flagged() -> None:
+    sc = skidpc.load(EXAMPLE).replace({"vehicle.min_speed": 0, "vehicle.max_speed": 0})
+    assert plausibility_warnings(sc) == []
+
+
+def test_a_forwarder_dragging_logs_with_an_arch() -> None:
+    raw = tomllib.loads(scenario_template("forwarder", "us"))
+    raw["operation"].update({"suspension": "dragged", "arch": True})
+    found = plausibility_warnings(skidpc.load(raw))
+    assert [d.code for d in found] == ["implausible_combination"] * 2
+    assert "forwarder carries its load" in found[0].message
+    assert "operation.arch" in found[1].message
+
+
+def test_a_skidder_carrying_its_whole_load_and_swapped_log_weights() -> None:
+    sc = skidpc.load(EXAMPLE).replace(
+        {"operation.suspension": "full", "operation.weight_per_ccf": 13000}
+    )
+    messages = [d.message for d in plausibility_warnings(sc)]
+    assert any("skids its logs" in m for m in messages)
+    assert any("weight_per_ccf is not below" in m for m in messages)
+
+
+def test_every_range_is_declared_once_for_a_known_field_and_is_ordered() -> None:
+    for (section, name), rng in PLAUSIBLE.items():
+        assert (section, name) in FIELD_QUANTITIES or name == "ply_rating", (section, name)
+        for system in ("us", "si"):
+            low, high = rng.bounds(system)
+            assert low < high, (section, name)
+
+
+def test_si_ranges_are_near_the_us_ranges_converted() -> None:
+    # round numbers in each system, within a factor 1.6 of the other system's converted
+    for (section, name), rng in PLAUSIBLE.items():
+        kind = FIELD_QUANTITIES.get((section, name))
+        if rng.si is None or kind is None:
+            continue
+        for us, si in zip(rng.us, rng.si, strict=True):
+            if us == 0:
+                assert si == 0
+                continue
+            ratio = si / input_from_us(us, kind, "si")
+            assert 1 / 1.6 < ratio < 1.6, (section, name, us, si)
+
+
+@pytest.mark.parametrize("kind", sorted(KIND_MODELS))
+@pytest.mark.parametrize("units", ["us", "si"])
+def test_every_template_is_plausible(kind: str, units: str) -> None:
+    assert codes(skidpc.load(tomllib.loads(scenario_template(kind, units)))) == []
