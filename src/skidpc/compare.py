@@ -253,15 +253,12 @@ def _summary_rows(trails: list[Trail]) -> list[ComparisonRow]:
 def trips_exceed(t: Trail) -> bool:
     """True when no segment of the trail reaches its rut limit within the analysed
     round trips (its fewest round trips is "> 500")."""
-    return bool(t.result.rut) and all(r.passes_exceed_limit for r in t.result.rut or [])
+    return t.rut_limit_not_reached
 
 
 def trips_text(t: Trail) -> str:
     """The fewest round trips to the rut limit as shown: ``"> 500"``, ``"6"`` or ``"—"``."""
-    n = t.fewest_round_trips
-    if n is None:
-        return "—"
-    return f"> {n}" if trips_exceed(t) else str(n)
+    return t.fewest_round_trips_text or "—"
 
 
 def winner_line(c: Comparison) -> str:

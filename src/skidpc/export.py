@@ -70,6 +70,20 @@ class Trail:
             return None
         return min(r.passes for r in self.result.rut)
 
+    @property
+    def rut_limit_not_reached(self) -> bool:
+        """No segment reaches its rut limit within the analysed round trips: the fewest
+        round trips is a bound ("> 500"), not a count."""
+        return bool(self.result.rut) and all(r.passes_exceed_limit for r in self.result.rut or [])
+
+    @property
+    def fewest_round_trips_text(self) -> str | None:
+        """``"> 500"`` when the limit is not reached, else the count as text."""
+        n = self.fewest_round_trips
+        if n is None:
+            return None
+        return f"> {n}" if self.rut_limit_not_reached else str(n)
+
 
 def result_csv(result: RunResult, source: str = "") -> str:
     """The results grid, summary and rut table as CSV (one block per section)."""
@@ -432,7 +446,8 @@ def write_workbook(trails: Sequence[Trail], out: Path, unit: Any = None) -> None
                     s.production_ccf_per_hour if s else None,
                     s.cost_per_mbf if s else None,
                     s.cost_per_ccf if s else None,
-                    t.fewest_round_trips,
+                    # "> 500" as text when no limit is reached: never the number 500
+                    t.fewest_round_trips_text if t.rut_limit_not_reached else t.fewest_round_trips,
                     t.result.ok,
                 ]
             )

@@ -126,6 +126,9 @@ def load_all(files: list[Path], catalog: list[Path] | None = None) -> list[tuple
     loaded, problems = [], []
     presets = lazy_resolver(catalog)
     for f in files:
+        if not f.exists():
+            problems.append(missing_file(f))
+            continue
         try:
             loaded.append((f, load_scenario(f, presets)))
         except ScenarioError as exc:
@@ -133,6 +136,28 @@ def load_all(files: list[Path], catalog: list[Path] | None = None) -> list[tuple
     if problems:
         raise fail_invalid("\n".join(problems))
     return loaded
+
+
+def missing_file(path: Path) -> str:
+    """``FILE: no such file; did you mean …?`` with the nearest scenario-like names in its
+    folder (and in examples/, where the README's files are)."""
+    import difflib
+
+    folder = path.parent if str(path.parent) not in ("", ".") else Path(".")
+    names: list[str] = []
+    for where in (folder, Path("examples")):
+        if where.is_dir():
+            names += [
+                str(p if where != Path(".") else p.name)
+                for p in sorted(where.iterdir())
+                if p.suffix.lower() in (".toml", ".json")
+            ]
+    near = difflib.get_close_matches(str(path), names, n=3, cutoff=0.6)
+    if not near:
+        near = difflib.get_close_matches(path.name, [Path(n).name for n in names], n=3)
+        near = [n for n in names if Path(n).name in near]
+    hint = f"; did you mean {', '.join(near)}?" if near else ""
+    return f"{path}: no such file{hint}"
 
 
 def load_machines(catalog: list[Path] | None) -> dict[str, Machine]:

@@ -20,6 +20,7 @@ from .common import (
     fail_invalid,
     load_all,
     load_machines,
+    missing_file,
 )
 
 
@@ -143,6 +144,8 @@ def unit_command(
 
     if output is not None and output.suffix.lower() == ".xlsx":
         fmt = Format.xlsx
+    if not file.exists():
+        raise fail_invalid(missing_file(file))
     try:
         unit_file, scenarios = load_unit(file, resolver(catalog))
     except ScenarioError as exc:
