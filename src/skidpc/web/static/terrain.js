@@ -81,7 +81,6 @@
       el,
       [{ x: data.profile.horizontal, y: data.profile.elevation, mode: "lines", name: "Elevation", line: { color: "#5e5c64", width: 2 }, fill: "tozeroy", fillcolor: "rgba(94,92,100,0.12)", hovertemplate: `%{x:.1f} ${unit}: %{y:.1f} ${unit}<extra></extra>` }],
       {
-        title: { text: "Elevation profile of the uploaded trail", font: { size: 13 } },
         margin: { l: 56, r: 24, t: 34, b: 44 },
         font: { family: "system-ui, sans-serif", size: 11 },
         paper_bgcolor: "rgba(0,0,0,0)",

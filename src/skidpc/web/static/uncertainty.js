@@ -10,8 +10,8 @@
   const esc = (s) =>
     String(s).replace(/[&<>"']/g, (c) => ({ "&": "&amp;", "<": "&lt;", ">": "&gt;", '"': "&quot;", "'": "&#39;" })[c]);
   const PLOT_CONFIG = { responsive: true, displaylogo: false, modeBarButtonsToRemove: ["select2d", "lasso2d", "toImage"] };
-  const layout = (title) => ({
-    title: { text: title, font: { size: 13 } },
+  // The figure's caption names each chart (no title inside the plot).
+  const layout = () => ({
     margin: { l: 56, r: 56, t: 34, b: 44 },
     legend: { orientation: "h", x: 0, y: 1.0, yanchor: "bottom" },
     font: { family: "system-ui, sans-serif", size: 11 },
@@ -205,7 +205,7 @@
     for (const q of ["p5", "p50", "p95"]) {
       if (h[q] === null) continue;
       shapes.push({ type: "line", xref: "x", yref: "paper", x0: h[q], x1: h[q], y0: 0, y1: 1, line: { color: "#333", width: 1, dash: q === "p50" ? "dash" : "dot" } });
-      notes.push({ x: h[q], y: 1, xref: "x", yref, text: q, showarrow: false, yanchor: "bottom", font: { size: 10 } });
+      notes.push({ x: h[q], y: 1, xref: "x", yref, text: q, showarrow: false, yanchor: "top", xanchor: { p5: "right", p50: "center", p95: "left" }[q], font: { size: 10 } });
     }
     return { shapes, annotations: notes };
   }
@@ -229,7 +229,7 @@
           { x: h.edges.slice(1), y: h.shares, name: "Cumulative share", yaxis: "y2", mode: "lines", line: { color: "#e66100", shape: "linear" }, hovertemplate: "≤ %{x}: %{y:.1%}<extra></extra>" },
         ],
         {
-          ...layout(name),
+          ...layout(),
           ...marks(h, "paper"),
           bargap: 0,
           xaxis: { title: { text: name } },
@@ -252,7 +252,7 @@
         { x: xs, y: [...probs, probs[probs.length - 1]], name: "Draws failing on the segment", yaxis: "y2", mode: "lines", line: { shape: "hv", color: "#c01c28" }, fill: "tozeroy", fillcolor: "rgba(192,28,40,0.2)", hovertemplate: "%{y:.1%}<extra></extra>" },
       ],
       {
-        ...layout("Failure probability along the trail"),
+        ...layout(),
         xaxis: { title: { text: `Horizontal distance from the loading point (${tl})` } },
         yaxis: { title: { text: `Elevation (${tl})` } },
         yaxis2: { title: { text: "Draws failing on the segment" }, overlaying: "y", side: "right", rangemode: "tozero", tickformat: ".0%", showgrid: false },
@@ -321,7 +321,7 @@
     Plotly.react(
       $("unc-tornado"),
       traces,
-      { ...layout(s.method === "oat" ? "Tornado: each input at p5 and p95" : "Sensitivity ranking"), barmode: s.method === "oat" ? "overlay" : "group", xaxis: axis, yaxis: { autorange: "reversed", automargin: true } },
+      { ...layout(), barmode: s.method === "oat" ? "overlay" : "group", xaxis: axis, yaxis: { autorange: "reversed", automargin: true } },
       PLOT_CONFIG,
     );
   }

@@ -1,0 +1,178 @@
+"""Browser tests of the page's uncertainty and terrain panels: Playwright driving Debian's
+chromium headless against the app under uvicorn on 127.0.0.1 (the minimal server and
+browser fixtures of ``tests/test_web_browser.py``, copied). The console stays free of
+errors; the figures shown are the library's for the same inputs and seed."""
+
+from __future__ import annotations
+
+import copy
+import json
+import socket
+import threading
+import time
+from collections.abc import Iterator
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+import skidpc
+from skidpc.terrain import profile_from_upload
+from skidpc.web.app import create_app
+
+from .test_terrain import write_gpx
+
+CHROMIUM = Path("/usr/bin/chromium")
+CHROMIUM_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--no-first-run"]
+EXAMPLE: dict[str, Any] = json.loads(
+    (resources.files("skidpc.web") / "static" / "example.json").read_text(encoding="utf-8")
+)
+
+
+def _free_port() -> int:
+    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
+        s.bind(("127.0.0.1", 0))
+        return int(s.getsockname()[1])
+
+
+@pytest.fixture(scope="module")
+def base_url() -> Iterator[str]:
+    import uvicorn
+
+    port = _free_port()
+    config = uvicorn.Config(create_app(), host="127.0.0.1", port=port, log_level="warning")
+    server = uvicorn.Server(config)
+    thread = threading.Thread(target=server.run, daemon=True)
+    thread.start()
+    deadline = time.monotonic() + 30
+    while not server.started:
+        if time.monotonic() > deadline or not thread.is_alive():
+            raise RuntimeError("the skidpc app did not start under uvicorn")
+        time.sleep(0.05)
+    yield f"http://127.0.0.1:{port}"
+    server.should_exit = True
+    thread.join(timeout=10)
+
+
+@pytest.fixture(scope="module")
+def browser() -> Iterator[Any]:
+    if not CHROMIUM.exists():
+        pytest.fail(f"{CHROMIUM} is missing: the browser tests need Debian's chromium")
+    from playwright.sync_api import sync_playwright
+
+    with sync_playwright() as p:
+        b = p.chromium.launch(executable_path=str(CHROMIUM), args=CHROMIUM_ARGS)
+        yield b
+        b.close()
+
+
+@pytest.fixture
+def page(browser: Any, base_url: str, tmp_path: Path) -> Iterator[Any]:
+    """A fresh page under the app's Content-Security-Policy, ready; ``page.noise`` collects
+    console errors, uncaught exceptions and policy violations."""
+    context = browser.new_context(viewport={"width": 1280, "height": 900})
+    pg = context.new_page()
+    noise: list[str] = []
+    pg.on("console", lambda m: noise.append(m.text) if m.type == "error" else None)
+    pg.on("pageerror", lambda exc: noise.append(str(exc)))
+    pg.goto(base_url + "/")
+    pg.wait_for_selector("body[data-ready='true']", timeout=30_000)
+    pg.wait_for_selector("#uncertainty-section[data-ready='true']", timeout=30_000)
+    pg.wait_for_selector("#terrain-section[data-ready='true']", timeout=30_000)
+    pg.noise = noise
+    yield pg
+    try:
+        pg.screenshot(path=str(tmp_path / "last.png"), full_page=True)
+    finally:
+        context.close()
+
+
+def cone_index_distribution(page: Any) -> None:
+    page.click("#unc-add")
+    assert page.input_value("#unc-path-1") == "segment[*].cone_index"
+    # the mean starts at the scenario's own value
+    assert float(page.input_value("#unc-mean-1")) == EXAMPLE["segment"][0]["cone_index"]
+    page.select_option("#unc-dist-1", "normal")
+    page.fill("#unc-mean-1", "80")
+    page.fill("#unc-sd-1", "30")
+
+
+def library_unc() -> Any:
+    sc = skidpc.load(copy.deepcopy(EXAMPLE))
+    dist = {"dist": "normal", "mean": 80, "sd": 30}
+    return skidpc.uncertain(sc, {"segment[*].cone_index": dist})
+
+
+def test_monte_carlo_of_a_normal_cone_index(page: Any) -> None:
+    cone_index_distribution(page)
+    page.fill("#unc-draws", "500")
+    page.wait_for_selector("#unc-mc-run:not([disabled])", timeout=15_000)
+    page.click("#unc-mc-run")
+    page.wait_for_selector("#unc-hist-production .main-svg", timeout=30_000)
+    page.wait_for_selector("#unc-failure-chart .main-svg", timeout=30_000)
+    mc = skidpc.monte_carlo(library_unc(), draws=500, seed=1)
+    text = page.inner_text("#unc-failure")
+    assert text == f"Failure probability: {100 * mc.failure_probability:.1f} % of 500 draws"
+    # the histogram: one bar per bin of the library's, p5/p50/p95 marked
+    hist = mc.histogram("production_mbf_per_hour")
+    bars = page.evaluate("document.getElementById('unc-hist-production').data[0].y")
+    assert bars == hist["counts"]
+    notes = page.locator("#unc-hist-production .annotation-text").all_text_contents()
+    assert notes == ["p5", "p50", "p95"]
+    assert page.locator("#unc-hist-cost .main-svg").count() >= 1
+    stats = page.locator("#unc-stats tbody tr").first.inner_text()
+    assert stats.startswith("Production (MBF/hr)")
+    assert page.noise == []
+
+
+def test_sensitivity_tornado(page: Any) -> None:
+    cone_index_distribution(page)
+    page.select_option("#unc-method", "oat")
+    page.select_option("#unc-output", "production_mbf_per_hour")
+    page.wait_for_selector("#unc-sa-run:not([disabled])", timeout=15_000)
+    page.click("#unc-sa-run")
+    page.wait_for_selector("#unc-tornado .main-svg", timeout=30_000)
+    lib = skidpc.sensitivity(library_unc(), "oat", "production_mbf_per_hour")
+    rows = page.locator("#unc-ranking tbody th").all_inner_texts()
+    assert rows == [r.input for r in lib.inputs]
+    assert page.noise == []
+
+
+def test_a_bad_distribution_is_shown_with_its_path(page: Any) -> None:
+    cone_index_distribution(page)
+    page.fill("#unc-sd-1", "-3")
+    page.wait_for_selector("#unc-mc-run:not([disabled])", timeout=15_000)
+    page.click("#unc-mc-run")
+    page.wait_for_selector("#unc-problem:not([hidden])", timeout=30_000)
+    assert "segment[1].cone_index.sd = -3" in page.inner_text("#unc-problem")
+    # the browser itself logs the 422 answer; nothing else may reach the console
+    assert [n for n in page.noise if "status of 422" not in n] == []
+
+
+def test_upload_a_gpx_fills_the_profile_and_draws_it(page: Any, tmp_path: Path) -> None:
+    ele = [100.0 + 4.0 * i for i in range(6)] + [120.0 - 3.0 * i for i in range(1, 6)]
+    gpx = write_gpx(tmp_path / "trail.gpx", [(-123.0, 45.0 + 0.001 * i, ele[i]) for i in range(11)])
+    page.set_input_files("#terrain-gpx", str(gpx))
+    page.select_option("#terrain-cut", "segment_length")
+    page.fill("#terrain-by", "500")
+    page.fill("#terrain-cone_index", "120")
+    page.fill("#terrain-max_rut_depth", "6")
+    page.click("#terrain-read")
+    page.wait_for_selector("#terrain-chart .main-svg", timeout=30_000)
+    form = {"units": "us", "segment_length": "500", "cone_index": "120", "max_rut_depth": "6"}
+    expected = profile_from_upload({"gpx": (gpx.name, gpx.read_bytes())}, form)
+    n = len(expected["segments"])
+    assert page.locator("#profile-body tr.seg-row").count() == n
+    for i, seg in enumerate(expected["segments"], start=1):
+        distance = page.input_value(f'[id="f-segment[{i}].distance"]')
+        slope = page.input_value(f'[id="f-segment[{i}].slope"]')
+        assert float(distance) == pytest.approx(seg["distance"], rel=1e-3)
+        assert float(slope) == pytest.approx(seg["slope"], abs=0.01)
+        assert float(page.input_value(f'[id="f-segment[{i}].cone_index"]')) == 120
+    assert page.inner_text("#terrain-note").startswith(f"{n} segments")
+    xs = page.evaluate("document.getElementById('terrain-chart').data[0].x")
+    assert xs == expected["profile"]["horizontal"]
+    # the scenario with its new profile is valid and runs
+    page.wait_for_selector("#run:not([disabled])", timeout=15_000)
+    assert page.noise == []
