@@ -450,3 +450,164 @@ def test_maxload_command_table_and_json() -> None:
     assert data["units"] == "si"
     assert data["turn_weight"] == pytest.approx(22259.375 * 0.45359237, rel=1e-9)
     assert data["min_turn_weight"] == pytest.approx(9909.375 * 0.45359237, rel=1e-9)
+
+
+# ---------------------------------------------------------------------------- issue 12
+README = EXAMPLES.parent / "README.md"
+
+
+def tour_commands() -> list[str]:
+    """The command lines of the README's "A short tour" block, in order."""
+    text = README.read_text(encoding="utf-8")
+    block = text.split("## A short tour", 1)[1].split("```sh", 1)[1].split("```", 1)[0]
+    return [line.split("  #", 1)[0].strip() for line in block.splitlines() if line.strip()]
+
+
+def test_the_readme_tour_runs_as_written(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    import shlex
+    import shutil
+
+    shutil.copytree(EXAMPLES, tmp_path / "examples")
+    monkeypatch.chdir(tmp_path)
+    ran = 0
+    for line in tour_commands():
+        args = shlex.split(line)
+        assert args[0] == "skidpc", line
+        if args[1] == "serve":
+            continue
+        out = None
+        if ">" in args:
+            out, args = Path(args[args.index(">") + 1]), args[: args.index(">")]
+        r = runner.invoke(app, args[1:])
+        assert r.exit_code == 0, f"{line}\n{r.output}"
+        if out is not None:
+            out.write_text(r.output, encoding="utf-8")
+        ran += 1
+    assert ran >= 15
+    for made in ("my_trail.toml", "out.json", "scenario.schema.json", "unit.xlsx", "sale.xlsx"):
+        assert (tmp_path / made).exists(), made
+
+
+def test_every_file_the_tour_names_is_an_example() -> None:
+    made = {
+        "my_trail.toml",
+        "out.json",
+        "scenario.schema.json",
+        "unit.xlsx",
+        "trail.png",
+        "sale.xlsx",
+    }
+    for line in tour_commands():
+        for word in line.split():
+            if word.endswith((".toml", ".json")) and word not in made:
+                assert (EXAMPLES.parent / word).is_file(), word
+
+
+def test_compare_prices_each_machine_at_its_own_cost() -> None:
+    a, b = "cable-skidder-jd-640-class", "grapple-skidder-cat-535b-class"
+    r = invoke(
+        "compare",
+        str(EXAMPLES / "cable_skidder.toml"),
+        "--preset",
+        a,
+        "--preset",
+        b,
+        "--format",
+        "json",
+    )
+    assert r.exit_code == 0, r.output
+    data = json.loads(r.output)
+    costs = [s["operating_cost"] for s in data["settings"]]
+    weights = [s["turn_weight"] for s in data["settings"]]
+    assert costs[0] != costs[1] and weights[0] != weights[1]  # the catalogue's, not the trail's
+    assert {s["origin"]["operating_cost"] for s in data["settings"]} == {"catalogue estimate"}
+    assert data["winner"].startswith("Lowest cost: ")
+    given = invoke(
+        "compare",
+        str(EXAMPLES / "cable_skidder.toml"),
+        "--preset",
+        a,
+        "--preset",
+        b,
+        "--cost",
+        f"{a}=200",
+        "--turn-weight",
+        "7000",
+        "--turn-weight",
+        "9000",
+        "--format",
+        "json",
+    )
+    assert given.exit_code == 0, given.output
+    settings = json.loads(given.output)["settings"]
+    assert (
+        settings[0]["operating_cost"] == 200 and settings[0]["origin"]["operating_cost"] == "given"
+    )
+    assert [s["turn_weight"] for s in settings] == [7000, 9000]
+    table = invoke("compare", str(EXAMPLES / "cable_skidder.toml"), "--preset", a, "--preset", b)
+    assert "est." in table.output and "Lowest cost:" in table.output
+
+
+def test_a_rut_limit_not_reached_is_never_500(tmp_path: Path) -> None:
+    a, b = "cable-skidder-jd-440-class", "grapple-skidder-cat-528-class"
+    r = invoke("compare", str(EXAMPLES / "cable_skidder.toml"), "--preset", a, "--preset", b)
+    row = next(line for line in r.output.splitlines() if "Fewest round trips" in line)
+    assert "> 500" in row and "│ 500" not in row
+    # the workbook's Summary sheet says "> 500" too
+    import openpyxl
+
+    out = tmp_path / "unit.xlsx"
+    two = [str(EXAMPLES / "cable_skidder.toml"), str(EXAMPLES / "forwarder.toml")]
+    assert invoke("run", *two, "-o", str(out)).exit_code == 0
+    rows = list(openpyxl.load_workbook(out)["Summary"].iter_rows(values_only=True))
+    trips = [row[9] for row in rows[1:]]
+    assert all(t == "> 500" or (isinstance(t, int) and t < 500) for t in trips), trips
+
+
+def test_a_bad_preset_is_named_as_the_option() -> None:
+    r = invoke(
+        "compare",
+        str(EXAMPLES / "cable_skidder.toml"),
+        "--preset",
+        "cable-skidder-jd-44",
+        "--preset",
+        "grapple-skidder-cat-528-class",
+    )
+    assert r.exit_code == 2
+    assert "--preset cable-skidder-jd-44: no catalogue machine" in r.output
+    assert "did you mean cable-skidder-jd-440-class" in r.output
+    assert "cable_skidder.toml" not in r.output  # the scenario file is not blamed
+
+
+def test_compare_options_must_name_the_presets() -> None:
+    a, b = "cable-skidder-jd-640-class", "grapple-skidder-cat-535b-class"
+    base = ["compare", str(EXAMPLES / "cable_skidder.toml"), "--preset", a, "--preset", b]
+    r = invoke(*base, "--cost", "other=100")
+    assert (
+        r.exit_code == 2 and "--cost other=…: other is not one of the --preset machines" in r.output
+    )
+    r = invoke(*base, "--cost", "100")
+    assert r.exit_code == 2 and "one value per --preset (2)" in r.output
+    r = invoke(*base, "--turn-weight", f"{a}=heavy")
+    assert r.exit_code == 2 and "not a number" in r.output
+
+
+def test_a_missing_unit_file_says_did_you_mean() -> None:
+    r = invoke("unit", str(EXAMPLES / "sale_unit" / "north.toml"))
+    assert r.exit_code == 2
+    assert "no such file; did you mean" in r.output and "north_unit.toml" in r.output
+    assert "invalid scenario" not in r.output
+
+
+def test_the_sale_unit_example_runs() -> None:
+    r = invoke("unit", str(EXAMPLES / "sale_unit" / "north_unit.toml"), "--format", "json")
+    assert r.exit_code == 0, r.output
+    data = json.loads(r.output)
+    assert len(data["trails"]) == 3 and data["total_volume"] == 240
+
+
+def test_run_notes_slip_at_the_model_floor() -> None:
+    r = invoke("run", str(EXAMPLES / "cable_skidder.toml"))
+    assert "is the model's floor" in r.output
+    winch = next(line for line in r.output.splitlines() if line.startswith("│ Winch tension"))
+    assert "4,650" in winch and "4,654" not in winch  # to 10 lb (4,654.8)
