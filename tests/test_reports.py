@@ -320,9 +320,10 @@ def test_xlsx_many_trails_summary(tmp_path: Path) -> None:
     summary = list(wb["Summary"].iter_rows(values_only=True))
     assert summary[0][:4] == ("Trail", "Source", "Machine", "Trail length (ft)")
     cable, forwarder, failed = summary[1:4]
-    # trail length 300 + 500 + 200 = 1000 ft; fewest round trips: all three segments 500
+    # trail length 300 + 500 + 200 = 1000 ft; fewest round trips: no segment reaches its
+    # limit in 500 (a bound, written "> 500", never the number 500); the forwarder: 52
     assert cable[3] == 1000 and cable[4] == pytest.approx(16.1351535408, rel=1e-9)
-    assert cable[9] == 500 and forwarder[9] == 52  # forwarder case, segment 1
+    assert cable[9] == "> 500" and forwarder[9] == 52  # forwarder case, segment 1
     assert forwarder[5] == pytest.approx(2.3551471707, rel=1e-9)
     assert failed[4] is None and failed[10] is False
     assert "T3 Segments" in wb.sheetnames

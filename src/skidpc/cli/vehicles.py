@@ -70,6 +70,8 @@ def _catalogue_table(machines: dict[str, Machine]) -> Table:
         ("Kind", "left"),
         ("Weight (lb)", "right"),
         ("Power (hp)", "right"),
+        ("$/hr", "right"),
+        ("Payload (lb)", "right"),
         ("Source", "left"),
     ):
         table.add_column(col, justify=justify)  # type: ignore[arg-type]
@@ -79,9 +81,19 @@ def _catalogue_table(machines: dict[str, Machine]) -> Table:
             m.kind,
             f"{m.vehicle.get('weight', 0):,.0f}",
             f"{m.vehicle.get('engine_power', 0):,.0f}",
+            _default(m, "operating_cost"),
+            _default(m, "turn_weight"),
             m.source,
         )
     return table
+
+
+def _default(m: Machine, key: str) -> str:
+    """A machine's comparison default (``[catalogue.operation]``), ``est.`` if estimated."""
+    v = m.operation.get(key)
+    if v is None:
+        return "—"
+    return f"{v:,.0f}{' est.' if f'operation.{key}' in m.estimates else ''}"
 
 
 @vehicles_app.callback(invoke_without_command=True)
@@ -144,6 +156,18 @@ def vehicles_show(
     lines = [f"# {m.label}", f"# source: {m.source}"]
     lines += [f"# published {k}: {v}" for k, v in m.sources.items()]
     lines += [f"# estimated {k}: {v}" for k, v in m.estimates.items()]
+    if m.operation:
+        weight = m.operation.get("turn_weight")
+        if weight is not None and units is Units.si:
+            from ..units import input_from_us
+
+            weight = input_from_us(weight, "weight", "si")
+        shown = {"operating_cost": m.operation.get("operating_cost"), "turn_weight": weight}
+        unit = {"operating_cost": "$/hr", "turn_weight": "kg" if units is Units.si else "lb"}
+        lines.append(
+            "# compared at (skidpc compare, the page; --cost/--turn-weight to change): "
+            + ", ".join(f"{k} = {v:,.6g} {unit[k]}" for k, v in shown.items() if v is not None)
+        )
     vehicle = m.vehicle
     if units is Units.si:
         from ..scenario import vehicle_from_us
