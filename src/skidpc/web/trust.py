@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import json
 import tomllib
+from collections.abc import Callable
 from typing import Any, Literal
 
 import tomli_w
@@ -94,6 +95,9 @@ def _plain(value: Any) -> Any:
     return value
 
 
+Preset = Callable[[str], dict[str, Any] | None]
+
+
 def register(app: FastAPI, machines: dict[str, Machine]) -> None:
     """Add the endpoints of this module to ``app``; ``machines`` is the app's catalogue."""
 
@@ -101,6 +105,13 @@ def register(app: FastAPI, machines: dict[str, Machine]) -> None:
         m = machines.get(name)
         return dict(m.vehicle) if m else None
 
+    _register_checks(app, machines, preset)
+    _register_drafts(app, preset)
+    _register_compare(app, machines, preset)
+
+
+def _register_checks(app: FastAPI, machines: dict[str, Machine], preset: Preset) -> None:
+    """About, validation as you type and a kind's defaults."""
     about = {
         "version": __version__,
         "limits": LIMITS_NOTE,
@@ -141,6 +152,10 @@ def register(app: FastAPI, machines: dict[str, Machine]) -> None:
             "operation": operation,
         }
 
+
+def _register_drafts(app: FastAPI, preset: Preset) -> None:
+    """Drafts: save any scenario, open a file with its problems."""
+
     @app.post("/api/draft/toml", summary="Any scenario as TOML, problems as comments")
     async def api_draft_toml(request: Request) -> Response:
         try:
@@ -169,6 +184,10 @@ def register(app: FastAPI, machines: dict[str, Machine]) -> None:
         if not isinstance(data, dict):
             raise ScenarioProblemError(["the file must hold one scenario (a table)"])
         return {"scenario": data, **check_json(data, preset)}
+
+
+def _register_compare(app: FastAPI, machines: dict[str, Machine], preset: Preset) -> None:
+    """The fair comparison of catalogue machines on one trail."""
 
     @app.post("/api/compare/machines", summary="Machines compared, each at its own cost")
     async def api_compare_machines(body: FairCompareRequest) -> dict[str, Any]:
