@@ -125,3 +125,16 @@ def test_si_ranges_are_near_the_us_ranges_converted() -> None:
 @pytest.mark.parametrize("units", ["us", "si"])
 def test_every_template_is_plausible(kind: str, units: str) -> None:
     assert codes(skidpc.load(tomllib.loads(scenario_template(kind, units)))) == []
+
+
+def test_with_plausibility_appends_the_warnings_to_a_result() -> None:
+    from skidpc.plausibility import with_plausibility
+
+    sc = skidpc.load(EXAMPLES / "cable_skidder_si.toml").replace(
+        {"vehicle.tires.front_inflation": 20}
+    )
+    out = with_plausibility(skidpc.run(sc), sc)
+    assert [d.code for d in out.diagnostics].count("implausible_value") == 1 and out.ok
+    assert with_plausibility(out, sc) == out  # idempotent
+    clean = skidpc.load(EXAMPLES / "cable_skidder.toml")
+    assert with_plausibility(skidpc.run(clean), clean) == skidpc.run(clean)

@@ -24,11 +24,11 @@ from collections.abc import Iterator
 from dataclasses import dataclass
 from typing import Any
 
-from .results import Diagnostic
+from .results import Diagnostic, RunResult
 from .scenario import Scenario, scenario_in_units
 from .units import UNIT_LABELS, UnitSystem
 
-__all__ = ["PLAUSIBLE", "Range", "check", "plausibility_warnings"]
+__all__ = ["PLAUSIBLE", "Range", "check", "plausibility_warnings", "with_plausibility"]
 
 
 @dataclass(frozen=True)
@@ -240,6 +240,17 @@ def plausibility_warnings(sc: Scenario) -> list[Diagnostic]:
     """Every plausibility warning of a valid scenario: implausible values (in the
     scenario's own units), then implausible combinations."""
     return value_warnings(scenario_in_units(sc, sc.units), sc.units) + combination_warnings(sc)
+
+
+def with_plausibility(result: RunResult, sc: Scenario) -> RunResult:
+    """``result`` with the scenario's plausibility warnings appended to its diagnostics
+    (worded in the scenario's own units, as the user wrote the values). The one call the
+    analysis makes: ``result = with_plausibility(result, scenario)``."""
+    have = {(d.code, d.message) for d in result.diagnostics}
+    found = [d for d in plausibility_warnings(sc) if (d.code, d.message) not in have]
+    if not found:
+        return result  # none, or already there (idempotent)
+    return result.model_copy(update={"diagnostics": [*result.diagnostics, *found]})
 
 
 #: The short name the analysis and the commands call.
