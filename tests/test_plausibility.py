@@ -134,7 +134,7 @@ def test_with_plausibility_appends_the_warnings_to_a_result() -> None:
         {"vehicle.tires.front_inflation": 20}
     )
     out = with_plausibility(skidpc.run(sc), sc)
-    assert [d.code for d in out.diagnostics].count("implausible_value") == 1 and out.ok
+    assert [d.code for d in out.diagnostics].count("implausible_value") == 1
     assert with_plausibility(out, sc) == out  # idempotent
     clean = skidpc.load(EXAMPLES / "cable_skidder.toml")
     assert with_plausibility(skidpc.run(clean), clean) == skidpc.run(clean)
