@@ -216,7 +216,7 @@ def test_cli_xlsx_and_exit_0(tmp_path: Path) -> None:
         (["--workers", "0"], "--workers 0"),
         (["--workers", "2", "--dask", "tcp://127.0.0.1:1"], "give one of them"),
         (["-o", "out.txt"], ".csv, .parquet or .xlsx"),
-        (["--scenario", "missing.toml"], "file not found"),
+        (["--scenario", "missing.toml"], "missing.toml"),
     ],
 )
 def test_cli_bad_option_exits_2(tmp_path: Path, args: list[str], message: str) -> None:
