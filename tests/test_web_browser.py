@@ -418,6 +418,11 @@ def test_the_page_declares_no_unit() -> None:
     static = resources.files("skidpc.web") / "static"
     js = (static / "app.js").read_text(encoding="utf-8")
     html = (static / "index.html").read_text(encoding="utf-8")
+    # a select's choices (the terrain panel's DEM elevation unit: m or ft) are values to
+    # pick, not a field's unit label
+    import re
+
+    html = re.sub(r"<option\b[^>]*>[^<]*</option>", "", html)
     assert "UNIT_LABELS = " not in js and "data-unit" not in html
     for us, si in UNIT_LABELS.values():
         # one-letter labels ("m", "s") are too common in code ("(m) =>", plurals) to look for
@@ -1006,3 +1011,85 @@ def test_a_rut_limit_before_the_required_trips_is_a_finding(page: Any) -> None:
     assert "Runs, but the rut limit comes before" in page.locator("#diagnostics").inner_text()
     assert page.locator("#bar-results .chip.bad").count() == 1
     assert page.locator("#diagnostics .ok").count() == 0
+
+
+# ---------------------------------------------------------------------------- issue 12: the endpoints
+def test_check_answers_200_with_problems_and_warnings(api: httpx.Client) -> None:
+    bad = copy.deepcopy(EXAMPLE)
+    bad["segment"][0]["cone_index"] = -1
+    r = api.post("/api/check", json=bad)
+    assert r.status_code == 200
+    assert r.json() == {
+        "ok": False,
+        "problems": ["segment[1].cone_index = -1: Input should be greater than 0"],
+        "warnings": [],
+    }
+    assert api.post("/api/check", json=EXAMPLE).json() == {
+        "ok": True,
+        "problems": [],
+        "warnings": [],
+    }
+    odd = copy.deepcopy(EXAMPLE)
+    odd["operation"]["suspension"] = "full"
+    (w,) = api.post("/api/check", json=odd).json()["warnings"]
+    assert w["code"] == "implausible_combination" and w["severity"] == "warning"
+    assert api.post("/api/check", json=[1, 2]).json()["ok"] is False
+
+
+def test_kind_defaults_carry_the_machines_cost_and_payload(api: httpx.Client) -> None:
+    d = api.get("/api/kind-defaults/forwarder", params={"units": "si"}).json()
+    machine = next(m for m in api.get("/api/vehicles").json() if m["kind"] == "forwarder")
+    assert d["machine"] == machine["name"] and d["scenario"]["units"] == "si"
+    assert d["operation"]["operating_cost"] == machine["operating_cost"]
+    assert d["operation"]["turn_weight"] == pytest.approx(
+        machine["turn_weight_lb"] * 0.45359237, abs=0.1
+    )
+    assert d["scenario"]["operation"]["suspension"] == "full"
+    assert api.get("/api/kind-defaults/tractor").status_code == 404
+
+
+def test_drafts_save_and_open_with_their_problems(api: httpx.Client) -> None:
+    bad = copy.deepcopy(EXAMPLE)
+    bad["vehicle"]["weight"] = -5
+    text = api.post("/api/draft/toml", json=bad).text
+    assert text.startswith("# DRAFT") and "vehicle.weight = -5" in text
+    opened = api.post(
+        "/api/draft/open", content=text.encode(), headers={"Content-Type": "text/plain"}
+    ).json()
+    assert opened["ok"] is False and opened["scenario"]["vehicle"]["weight"] == -5
+    assert any(p.startswith("vehicle.weight = -5") for p in opened["problems"])
+    good = api.post("/api/draft/toml", json=EXAMPLE).text
+    assert not good.startswith("#") and tomllib.loads(good)["vehicle"]["weight"] == 22000
+
+
+def test_fair_compare_endpoint(api: httpx.Client) -> None:
+    machines = [m for m in api.get("/api/vehicles").json() if m["kind"] == "rubber_tired_skidder"][
+        :2
+    ]
+    body = {
+        "scenario": EXAMPLE,
+        "machines": [
+            {"preset": machines[0]["name"]},
+            {"preset": machines[1]["name"], "operating_cost": 99},
+        ],
+    }
+    d = api.post("/api/compare/machines", json=body).json()
+    assert [s["operating_cost"] for s in d["settings"]] == [machines[0]["operating_cost"], 99]
+    assert d["settings"][1]["origin"]["operating_cost"] == "given"
+    assert [s["turn_weight"] for s in d["settings"]] == [m["turn_weight_lb"] for m in machines]
+    trips = next(r for r in d["rows"] if r["unit"] == "trips")
+    for text, exceeds, value in zip(trips["texts"], trips["exceeds"], trips["values"], strict=True):
+        assert text == (f"> {value:.0f}" if exceeds else f"{value:,.0f}")
+    assert d["winner"].startswith("Lowest cost:") or d["winner"].startswith("No machine")
+    bad = api.post(
+        "/api/compare/machines", json={**body, "machines": [{"preset": "x"}, {"preset": "y"}]}
+    )
+    assert bad.status_code == 422
+
+
+def test_about(api: httpx.Client) -> None:
+    from skidpc import __version__
+
+    d = api.get("/api/about").json()
+    assert d["version"] == __version__ and "not been field validated" in d["limits"]
+    assert d["slip_floor_percent"] == pytest.approx(9.100001) and d["max_round_trips"] == 500
