@@ -432,3 +432,20 @@ def test_compare_marks_best(tmp_path: Path) -> None:
 def test_compare_needs_two_machines() -> None:
     r = invoke("compare", str(EXAMPLES / "cable_skidder.toml"), "--preset", "x")
     assert r.exit_code == 2
+
+
+def test_xlsx_marks_a_rut_limit_before_the_required_trips(tmp_path: Path) -> None:
+    data = load_toml(EXAMPLES / "cable_skidder.toml")
+    data["segment"][1]["max_rut_depth"] = 1
+    data["operation"]["required_trips"] = 200
+    p = tmp_path / "short.json"
+    p.write_text(json.dumps(data))
+    out = tmp_path / "short.xlsx"
+    assert invoke("run", str(p), "-o", str(out)).exit_code == 0
+    ws = openpyxl.load_workbook(out)["Rut depth"]
+    rows = list(ws.iter_rows(min_row=1, max_row=4, values_only=True))
+    assert rows[0][4] == "Limit before the required round trips"
+    assert [r[4] for r in rows[1:]] == [False, True, False]
+    assert ws.cell(3, 2).font.color.rgb.endswith("C01C28")  # segment 2 in red
+    table = invoke("run", str(p))
+    assert "rut_limit_before_required_trips" in table.output

@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from .models.rut import MAX_ROUND_TRIPS
-from .report import grid_rows, summary_rows
+from .report import grid_rows, rut_short_segments, summary_rows
 from .results import RunResult
 from .scenario import FIELD_UNITS, Scenario
 from .trail import profile
@@ -28,6 +28,13 @@ if TYPE_CHECKING:  # pragma: no cover
 
 # openpyxl is imported inside the functions that write workbooks: it takes a while to
 # load and only ``-o FILE.xlsx`` needs it.
+
+
+@cache
+def _red() -> Font:
+    from openpyxl.styles import Font
+
+    return Font(bold=True, color="C01C28")
 
 
 @cache
@@ -320,9 +327,17 @@ def _rut_sheet(ws: Worksheet, trail: Trail) -> None:
             f"End rut depth ({unit})",
         ],
     )
+    short = rut_short_segments(result)
+    if short:  # a finding: the segments whose limit comes before the required trips
+        ws.cell(1, 5, "Limit before the required round trips").font = _bold()
     for r in result.rut or []:
         ws.append([r.index, r.passes, r.passes_exceed_limit, r.end_rut_depth])
         ws.cell(ws.max_row, 4).number_format = "0.0000"
+        if short:
+            ws.cell(ws.max_row, 5, r.index in short)
+        if r.index in short:
+            for col in range(1, 6):
+                ws.cell(ws.max_row, col).font = _red()
     if not trail.rut_curves:
         _autosize(ws)
         return
