@@ -41,6 +41,8 @@ ROOT = Path(__file__).resolve().parents[1]
 SEED_GLOBS = ("examples/*.toml", "tests/cases/*.toml", "tests/cases/ext/*.toml")
 #: A line of a refusal starts with a field path: ``segment[3].cone_index``, ``vehicle``.
 PATH_RE = re.compile(r"^([A-Za-z_]\w*(?:\[\d+\])*(?:\.[A-Za-z_]\w*(?:\[\d+\])*)*)(?=[ :=(]|$)")
+#: The diagnostics that say why a number of a result is null.
+REASONS = {"not_finite", "cost_undefined"}
 #: The line that ends a capped report.
 MORE_RE = re.compile(r"^… and \d+ more problems?$")
 Loc = tuple[int | str, ...]
@@ -291,7 +293,7 @@ def check_result(sc: Any, curves: Any, result: Any) -> str | None:
         for unit in ("mbf", "ccf", "m3"):
             given = getattr(sc.operation, f"weight_per_{unit}") is not None
             for field in (f"production_{unit}_per_hour", f"cost_per_{unit}"):
-                if given and summary.get(field) is None and not codes:
+                if given and summary.get(field) is None and not codes & REASONS:
                     return f"null_without_diagnostic:summary.{field}"
     try:
         result.to_json().encode("utf-8")

@@ -45,8 +45,8 @@ def problems(data: dict[str, Any]) -> list[str]:
 
 
 def test_seeded_fuzz_subset() -> None:
-    """1,500 cases of every kind of mutation and generated scenario: no failure."""
-    report = fuzz.fuzz(1500, seed=15, budget=10.0)
+    """2,000 cases of every kind of mutation and generated scenario: no failure."""
+    report = fuzz.fuzz(2000, seed=15, budget=10.0)
     assert report["failures"] == {}, json.dumps(report["failures"], indent=2, ensure_ascii=True)
     outcomes = report["outcomes"]
     assert outcomes.get("exception", 0) == 0 and outcomes.get("timeout", 0) == 0

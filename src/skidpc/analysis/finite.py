@@ -47,8 +47,7 @@ def _note(segment: int | None, where: str, fields: list[str]) -> Diagnostic:
         "warning",
         "not_finite",
         segment,
-        "{where}: {fields} not finite for these inputs (the equations overflow); "
-        "reported as null",
+        "{where}: {fields} not finite for these inputs (the equations overflow); reported as null",
         NOT_FINITE_SUGGESTION,
         where=where,
         fields=", ".join(fields) + (" is" if len(fields) == 1 else " are"),
