@@ -1666,7 +1666,8 @@ ${GEAR_COLS.map((c) => `<th scope="col">${esc(c.label)} <span class="u">${esc(un
         .join("")}</tr>`;
     }
     $("compare-table").innerHTML = html + "</tbody>";
-    $("compare-winner").textContent = d.winner || "";
+    // the winner line names machines by their catalogue label, as the table's columns do
+    $("compare-winner").textContent = d.machines.reduce((text, m) => text.split(m).join(name(m)), d.winner || "");
     $("compare-section").classList.add("has-results");
   }
   function onCompareSetting(ev) {
