@@ -119,7 +119,7 @@ def test_rut_curve_table_and_json() -> None:
 
 # ---------------------------------------------------------------- bad input, one per kind
 def test_missing_file(tmp_path: Path) -> None:
-    assert_refused(invoke("run", str(tmp_path / "nope.toml")), "nope.toml", "file not found")
+    assert_refused(invoke("run", str(tmp_path / "nope.toml")), "nope.toml", "no such file")
 
 
 def test_not_toml(tmp_path: Path) -> None:

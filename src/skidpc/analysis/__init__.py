@@ -14,6 +14,7 @@ import numpy as np
 import numpy.typing as npt
 
 from ..models.rut import MAX_ROUND_TRIPS, rut_curve
+from ..plausibility import with_plausibility
 from ..results import RunResult
 from ..scenario import Scenario
 from ..units import UnitSystem, output_factor
@@ -34,7 +35,7 @@ def run(scenario: Scenario, units: UnitSystem | None = None) -> RunResult:
 
     With a ``[max_load]`` table the result carries the maximum load for the conditions
     (extensions.md C-3, :func:`.maxload.max_load`)."""
-    result = _result(scenario.to_us(), evaluate_scenario(scenario))
+    result = with_plausibility(_result(scenario.to_us(), evaluate_scenario(scenario)), scenario)
     return finite_result(result.in_units(units or scenario.units))
 
 
@@ -75,7 +76,7 @@ def rut_curves(
     """The run's result and, when the rut analysis ran, its curves (rut after 1..N trips)."""
     system: UnitSystem = units or scenario.units
     result, ruts = pass_ruts(scenario)
-    result = finite_result(result.in_units(system))
+    result = finite_result(with_plausibility(result, scenario).in_units(system))
     if ruts is None:
         return RutCurves(result, None, None)
     f = output_factor("machine_length", system)

@@ -152,6 +152,7 @@ def missing_file(path: Path) -> str:
                 for p in sorted(where.iterdir())
                 if p.suffix.lower() in (".toml", ".json")
             ]
+    names = list(dict.fromkeys(names))  # examples/ may be the folder itself
     near = difflib.get_close_matches(str(path), names, n=3, cutoff=0.6)
     if not near:
         near = difflib.get_close_matches(path.name, [Path(n).name for n in names], n=3)

@@ -20,7 +20,9 @@ _SNIFF = 8192
 def input_problem(path: Path) -> str | None:
     """Why ``path`` cannot be a scenario file, in one line; None if it may be one."""
     if not path.exists():
-        return f"{path}: file not found"
+        from .common import missing_file
+
+        return missing_file(path)  # "no such file; did you mean …?"
     if path.is_dir():
         return f"{path}: is a folder, not a scenario file (give a .toml or .json file)"
     try:

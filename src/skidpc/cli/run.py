@@ -138,12 +138,16 @@ def validate_command(
     check_files(files)
     scenarios = load_all(files, catalog)
     out = console()
+    from ..plausibility import plausibility_warnings
+
     for path, sc in scenarios:
         out.print(
             f"{path}: valid {sc.kind} scenario, {len(sc.segment)} segment"
             f"{'s' if len(sc.segment) != 1 else ''}, {sc.units.upper()} units",
             markup=False,
         )
+        for warning in plausibility_warnings(sc):  # valid, but worth a second look
+            out.print(f"  warning: {warning.message}", markup=False, style="yellow")
 
 
 def schema_command() -> None:

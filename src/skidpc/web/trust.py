@@ -25,6 +25,7 @@ import tomllib
 from collections.abc import Callable
 from typing import Any, Literal
 
+import anyio
 import tomli_w
 from fastapi import FastAPI, Request
 from fastapi.responses import Response
@@ -40,6 +41,7 @@ from ..plausibility import plausibility_warnings
 from ..report import SLIP_FLOOR
 from ..scenario import ScenarioError
 from ..templates import KIND_MODELS, scenario_template
+from .limits import check_budget
 from .middleware import ScenarioProblemError
 
 Units = Literal["us", "si"]
@@ -208,7 +210,8 @@ def _register_compare(app: FastAPI, machines: dict[str, Machine], preset: Preset
                 origins.append(origin)
         except ScenarioError as exc:
             raise ScenarioProblemError(exc.problems) from None
-        result = compare(picked, body.units, origins)
+        check_budget([scenario for _, scenario in picked])  # 413 over the request budget
+        result = await anyio.to_thread.run_sync(compare, picked, body.units, origins)
         out = result.to_dict()
         for row, data in zip(result.rows, out["rows"], strict=True):
             dec = 0 if row.unit == "trips" else 2 if row.unit[0] == "$" or "/hr" in row.unit else 1
