@@ -484,7 +484,8 @@ def test_the_readme_tour_runs_as_written(tmp_path: Path, monkeypatch: pytest.Mon
             out.write_text(r.output, encoding="utf-8")
         ran += 1
     assert ran >= 15
-    for made in ("my_trail.toml", "out.json", "scenario.schema.json", "unit.xlsx", "sale.xlsx"):
+    outputs = ("my_trail.toml", "out.json", "scenario.schema.json", "unit.xlsx", "sale.xlsx")
+    for made in (*outputs, "gps_trail.toml", "results.csv"):
         assert (tmp_path / made).exists(), made
 
 
@@ -496,6 +497,8 @@ def test_every_file_the_tour_names_is_an_example() -> None:
         "unit.xlsx",
         "trail.png",
         "sale.xlsx",
+        "gps_trail.toml",
+        "results.csv",
     }
     for line in tour_commands():
         for word in line.split():
