@@ -22,7 +22,12 @@ from .conftest import CASES
 
 EXT = CASES / "ext"
 EXT_FILES = sorted(EXT.glob("*.toml"))
-SKIDPC_ADDITIONS = {"rut_cone_index_out_of_range", "rut_slash_out_of_range"}
+SKIDPC_ADDITIONS = {
+    "rut_cone_index_out_of_range",
+    "rut_slash_out_of_range",
+    "implausible_value",  # skidpc.plausibility: the 75 % grade, the forwarder arch flag
+    "implausible_combination",
+}
 
 
 def compare(actual: Any, expected: Any, path: str = "") -> list[str]:

@@ -121,7 +121,7 @@ def test_an_unreadable_file(scenario: Path, monkeypatch: pytest.MonkeyPatch) -> 
 
 
 def test_a_missing_file(tmp_path: Path) -> None:
-    one_line_refusal(invoke("validate", tmp_path / "nope.toml"), "not found")
+    one_line_refusal(invoke("validate", tmp_path / "nope.toml"), "no such file")
 
 
 def test_one_line_per_bad_file(tmp_path: Path, scenario: Path) -> None:

@@ -515,11 +515,12 @@ _COMMENTED = re.compile(r"^# (?=[a-z_]+ = |\[)", re.MULTILINE)
 )
 def test_templates_show_part_c_and_uncomment_to_a_valid_scenario(kind: str, units: str) -> None:
     text = scenario_template(kind, units)  # type: ignore[arg-type]
-    assert '"whole_tree" | "rigid"' in text and "# [max_load]" in text
+    # the allowed values in plain words (issue 12's templates)
+    assert '"whole_tree" or "rigid"' in text and "# [max_load]" in text
     if kind != "tracked_skidder":
-        assert '"ashmore" | "brixius" | "wismer_luth"' in text
-        assert '"all" | "rear" | "front"' in text
-        assert ("[hp]" if units == "us" else "[kW]") in text
+        assert '"ashmore", "brixius" or "wismer_luth"' in text
+        assert '"all", "rear" or "front"' in text
+        assert ("# in hp" if units == "us" else "# in kW") in text
         assert "# stopping_distance = " in text
     assert ("# [vehicle.bogie_tracks]" in text) == (kind in ("forwarder", "clambunk_skidder"))
     everything = validate_scenario(tomllib.loads(_COMMENTED.sub("", text)))
