@@ -178,7 +178,8 @@ def _table(ev: Evaluation, rows: npt.NDArray[np.intp], n: int, units: UnitSystem
     mass = output_factor("mass", units)
     for name in SUMMARY_FIELDS:
         values = ev.summary[name] * (mass if name == "turn_weight" else 1.0)
-        cols[name] = place(values, np.nan, float)  # NaN where the mobility analysis failed
+        # NaN where the mobility analysis failed, and (as run's null) where not finite
+        cols[name] = place(np.where(np.isfinite(values), values, np.nan), np.nan, float)
     if ev.rut is not None:
         has_rut = ev.ok
         for j in range(S):

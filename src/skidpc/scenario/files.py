@@ -30,6 +30,10 @@ def parse_text(text: str, fmt: Literal["toml", "json"], source: str = "scenario"
         raise ScenarioError(source, [f"not valid TOML: {exc}"]) from None
     except RecursionError:
         raise ScenarioError(source, [f"not a scenario: nested too deeply ({fmt})"]) from None
+    except ValueError as exc:  # e.g. an integer of more than 4,300 digits
+        raise ScenarioError(
+            source, [f"not valid {fmt.upper()}: a number too long to read ({exc})"]
+        ) from None
 
 
 def read_raw(path: Path) -> Any:
