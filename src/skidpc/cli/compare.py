@@ -20,7 +20,6 @@ from .common import (
     fail_invalid,
     load_all,
     load_machines,
-    missing_file,
 )
 
 
@@ -141,11 +140,11 @@ def unit_command(
     from ..catalogue import resolver
     from ..sale_unit import analyse_unit, load_unit
     from ..scenario import ScenarioError
+    from .files import check_files
 
     if output is not None and output.suffix.lower() == ".xlsx":
         fmt = Format.xlsx
-    if not file.exists():
-        raise fail_invalid(missing_file(file))
+    check_files([file], [("-o", output)])  # missing, empty, binary input; -o onto it
     try:
         unit_file, scenarios = load_unit(file, resolver(catalog))
     except ScenarioError as exc:

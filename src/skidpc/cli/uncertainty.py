@@ -142,7 +142,9 @@ def mc_command(
     (through the array path); failure probability by code and segment, and mean, sd, p5,
     p50, p95 of the summary and of each segment's speeds, slips and rut round trips."""
     from ..uncertainty import monte_carlo
+    from .files import check_files
 
+    check_files([file], [("-o", output), ("--plot", plot)])
     if fmt is None:
         fmt = McFormat.xlsx if output and output.suffix.lower() == ".xlsx" else McFormat.table
     if fmt is McFormat.xlsx and (output is None or output.suffix.lower() != ".xlsx"):
