@@ -1,15 +1,12 @@
 """Browser tests of the page's uncertainty and terrain panels: Playwright driving Debian's
-chromium headless against the app under uvicorn on 127.0.0.1 (the minimal server and
-browser fixtures of ``tests/test_web_browser.py``, copied). The console stays free of
+chromium headless against the app under uvicorn on 127.0.0.1 (the server and browser
+fixtures of ``tests/conftest.py``, shared with ``tests/test_web_browser.py``). The console stays free of
 errors; the figures shown are the library's for the same inputs and seed."""
 
 from __future__ import annotations
 
 import copy
 import json
-import socket
-import threading
-import time
 from collections.abc import Iterator
 from importlib import resources
 from pathlib import Path
@@ -19,52 +16,12 @@ import pytest
 
 import skidpc
 from skidpc.terrain import profile_from_upload
-from skidpc.web.app import create_app
 
 from .test_terrain import write_gpx
 
-CHROMIUM = Path("/usr/bin/chromium")
-CHROMIUM_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--no-first-run"]
 EXAMPLE: dict[str, Any] = json.loads(
     (resources.files("skidpc.web") / "static" / "example.json").read_text(encoding="utf-8")
 )
-
-
-def _free_port() -> int:
-    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
-        s.bind(("127.0.0.1", 0))
-        return int(s.getsockname()[1])
-
-
-@pytest.fixture(scope="module")
-def base_url() -> Iterator[str]:
-    import uvicorn
-
-    port = _free_port()
-    config = uvicorn.Config(create_app(), host="127.0.0.1", port=port, log_level="warning")
-    server = uvicorn.Server(config)
-    thread = threading.Thread(target=server.run, daemon=True)
-    thread.start()
-    deadline = time.monotonic() + 30
-    while not server.started:
-        if time.monotonic() > deadline or not thread.is_alive():
-            raise RuntimeError("the skidpc app did not start under uvicorn")
-        time.sleep(0.05)
-    yield f"http://127.0.0.1:{port}"
-    server.should_exit = True
-    thread.join(timeout=10)
-
-
-@pytest.fixture(scope="module")
-def browser() -> Iterator[Any]:
-    if not CHROMIUM.exists():
-        pytest.fail(f"{CHROMIUM} is missing: the browser tests need Debian's chromium")
-    from playwright.sync_api import sync_playwright
-
-    with sync_playwright() as p:
-        b = p.chromium.launch(executable_path=str(CHROMIUM), args=CHROMIUM_ARGS)
-        yield b
-        b.close()
 
 
 @pytest.fixture

@@ -21,7 +21,7 @@ from ..models.rut import track_rut_per_pass
 from ..results import Diagnostic, RunResult, TrackedDirection
 from ..scenario import Scenario
 from .diagnostics import Direction
-from .pipeline import ArrayModel
+from .pipeline import ArrayModel, evaluate, result_of
 from .tracked_checks import CHECKS, LIFTS_OFF, SUGGESTIONS
 from .values import LoadAndProfile, ScenarioValues, require_us
 
@@ -479,6 +479,4 @@ MODEL = TrackedModel()
 def analyze_tracked(sc: Scenario) -> RunResult:
     """Run a tracked scenario given in US units (the result in US units; TypeError for an
     SI scenario). :func:`skidpc.run` takes any units."""
-    from .pipeline import evaluate, result_of
-
     return result_of(evaluate(ScenarioValues(require_us(sc, "analyze_tracked"))))

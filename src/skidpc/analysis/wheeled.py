@@ -22,7 +22,7 @@ from ..results import BrakedWheeledDirection, Diagnostic, RunResult, WheeledDire
 from ..scenario import Scenario
 from . import wheeled_warnings as notes
 from .braking import BRAKED_CODES, Braking
-from .pipeline import ArrayModel
+from .pipeline import ArrayModel, evaluate, result_of
 from .values import ScenarioValues, require_us
 from .wheeled_checks import CHECKS
 from .wheeled_core import WheeledInputs, WheeledSegments, wheeled_segments
@@ -206,6 +206,4 @@ MODEL = WheeledModel()
 def analyze_wheeled(sc: Scenario) -> RunResult:
     """Run a wheeled scenario given in US units (the result in US units; TypeError for an
     SI scenario). :func:`skidpc.run` takes any units."""
-    from .pipeline import evaluate, result_of
-
     return result_of(evaluate(ScenarioValues(require_us(sc, "analyze_wheeled"))))
