@@ -676,6 +676,32 @@ def test_fields_follow_the_vehicle_kind(page: Any) -> None:
     assert page.js_errors == []
 
 
+def test_quick_kind_switches_end_in_the_last_choice(page: Any) -> None:
+    # A first switch to a kind fetches its defaults; a second choice made before that
+    # answer arrives must not be overwritten by it (the page once ended showing a rubber-
+    # tired skidder with a clambunk's bogie tracks). Both changes are fired in one script,
+    # so the second always comes before the first one's answer.
+    page.select_option('[id="f-vehicle.kind"]', "forwarder")
+    page.wait_for_selector('[id="f-vehicle.bogie_tracks.width"]')
+    wait_valid(page)
+    page.evaluate(
+        """() => {
+        const kind = document.getElementById('f-vehicle.kind');
+        for (const k of ['clambunk_skidder', 'rubber_tired_skidder']) {
+          kind.value = k;
+          kind.dispatchEvent(new Event('change', { bubbles: true }));
+        }
+      }"""
+    )
+    assert page.locator("#run").is_disabled()  # Run waits for the switches
+    wait_valid(page)
+    assert field(page, "vehicle.kind").input_value() == "rubber_tired_skidder"
+    assert field(page, "vehicle.bogie_tracks.width").count() == 0
+    assert field(page, "vehicle.brakes.braked").count() == 1
+    assert "Clambunk" not in field(page, "title").input_value()
+    assert page.js_errors == []
+
+
 def test_max_load_settings_are_validated_at_their_path(page: Any) -> None:
     set_value(page, "max_load.max_slip", 0.9)
     page.wait_for_function(

@@ -230,6 +230,7 @@
   let serverWarnings = [];
   let catalogue = [];
   let validity = "pending"; // pending | valid | invalid
+  let switchesPending = 0; // kind and unit switches not yet applied (see inTurn)
   let serverErrors = [];
   const clientErrors = new Map();
   let validateTimer = null;
@@ -636,11 +637,11 @@ ${GEAR_COLS.map((c) => `<th scope="col">${esc(c.label)} <span class="u">${esc(un
     const path = el.dataset && el.dataset.path;
     if (!path) return;
     if (path === "units") {
-      if (ev.type === "change") switchUnits(el.value);
+      if (ev.type === "change") inTurn(() => switchUnits(el.value));
       return;
     }
     if (path === "vehicle.kind") {
-      if (ev.type === "change") switchKind(el.value);
+      if (ev.type === "change") inTurn(() => switchKind(el.value));
       return;
     }
     if (path === "title") state.titleEdited = true;
@@ -846,6 +847,20 @@ ${GEAR_COLS.map((c) => `<th scope="col">${esc(c.label)} <span class="u">${esc(un
   // loads its first catalogue machine and that kind's operation (GET /api/kind-defaults:
   // the `skidpc new` template's, with the machine's hourly cost and payload), so a
   // forwarder carries its load. The title follows unless the user has written one.
+  // A kind, unit or machine switch replaces the scenario after a request: switches run one after
+  // another in the order chosen (a quick second choice waits for the first), so the page
+  // always ends in the state of the last choice; Run waits for them.
+  let switching = Promise.resolve();
+  function inTurn(job) {
+    switchesPending += 1;
+    updateButtons();
+    const next = switching.then(job, job).finally(() => {
+      switchesPending -= 1;
+      updateButtons();
+    });
+    switching = next.catch(() => undefined);
+    return next;
+  }
   async function switchKind(kind) {
     const sc = state.scenario;
     const old = sc.vehicle.kind;
@@ -1070,7 +1085,7 @@ ${GEAR_COLS.map((c) => `<th scope="col">${esc(c.label)} <span class="u">${esc(un
     $("warning-summary").hidden = serverWarnings.length === 0;
   }
   function updateButtons() {
-    const ok = ready && validity === "valid" && !busy;
+    const ok = ready && validity === "valid" && !busy && !switchesPending;
     for (const b of document.querySelectorAll(".needs-valid")) b.disabled = !ok;
     $("save-toml").disabled = !ready || busy;
     $("save-toml").textContent = validity === "invalid" ? "Save draft (TOML)" : "Save TOML";
@@ -1845,7 +1860,7 @@ ${GEAR_COLS.map((c) => `<th scope="col">${esc(c.label)} <span class="u">${esc(un
     });
     $("machine").addEventListener("change", async (e) => {
       const name = e.target.value;
-      if (name) await loadMachine(name);
+      if (name) await inTurn(() => loadMachine(name));
       else {
         state.machine = "";
         renderMachineNote();
