@@ -49,13 +49,14 @@ def python(code: str) -> subprocess.CompletedProcess[str]:
 
 
 def loaded_after(command: list[str]) -> set[str]:
-    """Top-level packages in ``sys.modules`` after running ``skidpc COMMAND`` in-process
-    in a fresh interpreter (the exit status is not checked here)."""
+    """Top-level packages in ``sys.modules`` after running ``skidpc COMMAND`` in-process,
+    through the console script's entry point, in a fresh interpreter (the exit status is
+    not checked here)."""
     code = (
         "import sys, json\n"
-        "from skidpc.cli import app\n"
+        "from skidpc.cli import main\n"
         "try:\n"
-        f"    app({command!r}, standalone_mode=False)\n"
+        f"    main({command!r})\n"
         "except SystemExit:\n"
         "    pass\n"
         "sys.stdout.flush()\n"
@@ -103,6 +104,37 @@ def test_importing_the_cli_loads_neither_the_schema_nor_the_models() -> None:
 )
 def test_us_commands_load_no_heavy_library(command: list[str]) -> None:
     assert loaded_after(command) & set(HEAVY) == set()
+
+
+def test_validate_needs_no_rich_console() -> None:
+    # its lines are typer's echo; rich (about 20 ms to import) is for tables
+    loaded = loaded_after(["validate", str(EXAMPLES / "cable_skidder.toml")])
+    assert "rich" not in loaded and "pydantic" in loaded
+
+
+def test_the_console_script_builds_only_the_command_asked_for() -> None:
+    done = python(
+        "import skidpc.cli as c\n"
+        "print(sorted(i.name for i in c.build_app(['validate']).registered_commands))\n"
+        "print(len(c.build_app().registered_commands), len(c.build_app().registered_groups))"
+    )
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.splitlines() == ["['validate']", "13 1"]
+
+
+@pytest.mark.parametrize(
+    ("args", "expected"),
+    [
+        (["--help"], "sensitivity"),  # every command listed
+        (["valdate", "x.toml"], "Did you mean 'validate'?"),
+        (["vehicles", "--help"], "catalogue"),
+    ],
+)
+def test_the_console_script_keeps_help_and_suggestions(args: list[str], expected: str) -> None:
+    done = subprocess.run(
+        [*_skidpc(), *args], capture_output=True, text=True, timeout=120, check=False
+    )
+    assert expected in done.stdout + done.stderr
 
 
 def test_si_scenario_loads_pint_but_not_the_rest() -> None:

@@ -56,7 +56,7 @@ class Diagnostic(BaseModel):
     at the output (the analysis itself never formats for a unit system).
     """
 
-    model_config = ConfigDict(frozen=True)
+    model_config = ConfigDict(frozen=True, defer_build=True)
 
     severity: Severity
     code: str
@@ -107,6 +107,8 @@ class Quantities(BaseModel):
     are declared once, in ``UNITS``; :meth:`converted` scales exactly those fields."""
 
     UNITS: ClassVar[dict[str, str]] = {}
+    # built on first use, not at import: `skidpc validate` never makes a result
+    model_config = ConfigDict(defer_build=True)
 
     def converted(self, system: UnitSystem) -> Self:
         """The same values (US units) in ``system``; fields without a unit unchanged."""
@@ -260,6 +262,7 @@ class MaxLoad(Quantities):
 
 
 class RunResult(BaseModel):
+    model_config = ConfigDict(defer_build=True)
     units: UnitSystem
     vehicle_kind: str
     ok: bool

@@ -1,5 +1,5 @@
 """``python -m skidpc.cli``: the same as the ``skidpc`` command."""
 
-from . import app
+from . import main
 
-app()
+main()

@@ -84,8 +84,14 @@ def console(stderr: bool = False) -> Console:
     )
 
 
+def say(text: str, color: str | None = None, stderr: bool = False) -> None:
+    """One plain line (or lines), coloured on a terminal: typer's echo, which needs no
+    rich console (rich is for tables; ``skidpc validate`` starts without it)."""
+    typer.secho(text, fg=color, err=stderr)
+
+
 def fail_invalid(message: str) -> typer.Exit:
-    console(stderr=True).print(message, style="red", markup=False)
+    say(message, "red", stderr=True)
     return typer.Exit(EXIT_INVALID)
 
 

@@ -13,7 +13,7 @@ from typing import Annotated, Any
 
 import typer
 
-from .common import EXIT_INVALID, CatalogOption, Units, console, emit, fail_invalid, lazy_resolver
+from .common import CatalogOption, Units, emit, fail_invalid, lazy_resolver
 
 
 class Soil(StrEnum):
@@ -31,10 +31,7 @@ class ElevationUnit(StrEnum):
     ft = "ft"
 
 
-def refuse(message: str) -> typer.Exit:
-    """``fail_invalid`` for one line that is not wrapped, however long the paths in it."""
-    console(stderr=True).print(message, style="red", markup=False, soft_wrap=True)
-    return typer.Exit(EXIT_INVALID)
+refuse = fail_invalid  # one line, not wrapped however long the paths in it
 
 
 def _read_into(into: Path, units: Units | None) -> tuple[dict[str, Any], str]:

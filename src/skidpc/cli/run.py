@@ -22,6 +22,7 @@ from .common import (
     exit_for,
     fail_invalid,
     load_all,
+    say,
 )
 from .files import check_files
 
@@ -137,17 +138,15 @@ def validate_command(
     """Check scenario files without running them (exit 2 when one is invalid)."""
     check_files(files)
     scenarios = load_all(files, catalog)
-    out = console()
     from ..plausibility import plausibility_warnings
 
     for path, sc in scenarios:
-        out.print(
+        say(
             f"{path}: valid {sc.kind} scenario, {len(sc.segment)} segment"
-            f"{'s' if len(sc.segment) != 1 else ''}, {sc.units.upper()} units",
-            markup=False,
+            f"{'s' if len(sc.segment) != 1 else ''}, {sc.units.upper()} units"
         )
         for warning in plausibility_warnings(sc):  # valid, but worth a second look
-            out.print(f"  warning: {warning.message}", markup=False, style="yellow")
+            say(f"  warning: {warning.message}", "yellow")
 
 
 def schema_command() -> None:

@@ -18,6 +18,7 @@ from .common import (
     emit,
     fail_invalid,
     load_machines,
+    say,
 )
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -55,7 +56,7 @@ def new_command(
         raise fail_invalid(f"{output}: already exists; not overwritten")
     emit(text, output)
     if output is not None:
-        console(stderr=True).print(f"wrote {output}", markup=False)
+        say(f"wrote {output}", stderr=True)
 
 
 vehicles_app = typer.Typer(help="The vehicle catalogue.", no_args_is_help=False)

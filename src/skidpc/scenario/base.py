@@ -44,7 +44,11 @@ def quantity(kind: str, description: str | None = None, default: Any = PydanticU
 class StrictModel(BaseModel):
     """Base of every scenario table: no unknown fields, no NaN/inf, no silent coercion."""
 
-    model_config = ConfigDict(extra="forbid", strict=True, allow_inf_nan=False, frozen=True)
+    # defer_build: a model's validator is built when first used (the scenario's, once),
+    # not each table's at import, so that a command starts at once
+    model_config = ConfigDict(
+        extra="forbid", strict=True, allow_inf_nan=False, frozen=True, defer_build=True
+    )
 
     def model_copy(self, *, update: Mapping[str, Any] | None = None, deep: bool = False) -> Self:
         """A copy; with ``update``, validated again (raises :class:`ScenarioError`).
