@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from collections.abc import Mapping
 from typing import Any
 
 from pydantic import BaseModel
@@ -11,29 +12,22 @@ from .scenario import (
     BOGIE_KINDS,
     FIELD_QUANTITIES,
     FIELD_UNITS,
+    VEHICLE_MODELS,
     BogieTracks,
     Brakes,
-    ClambunkSkidder,
-    Forwarder,
     Gear,
     MaxLoad,
     ModelOptions,
     Operation,
-    RubberTiredSkidder,
     Segment,
     Tires,
-    TrackedSkidder,
 )
 from .scenario.paths import field_spec
 from .scenario.schema import IMPLIED_DEFAULTS
 from .units import UnitSystem, input_from_us, label
 
-KIND_MODELS: dict[str, type[BaseModel]] = {
-    "rubber_tired_skidder": RubberTiredSkidder,
-    "forwarder": Forwarder,
-    "clambunk_skidder": ClambunkSkidder,
-    "tracked_skidder": TrackedSkidder,
-}
+#: The vehicle model of each kind (the schema's own table).
+KIND_MODELS: Mapping[str, type[BaseModel]] = VEHICLE_MODELS
 
 #: Example values (US units) of the worked cases, one machine per kind.
 _WHEELED = {

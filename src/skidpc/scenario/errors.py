@@ -16,24 +16,15 @@ from pydantic import BaseModel
 
 from .schema import (
     BOGIE_KINDS,
+    SECTION_MODELS,
     TRACKED_KINDS,
     TRACKED_ONLY_FIELDS,
     VEHICLE_KINDS,
+    VEHICLE_MODELS,
+    VEHICLE_TABLES,
     WHEELED_KINDS,
     WHEELED_ONLY_FIELDS,
-    BogieTracks,
-    Brakes,
-    ClambunkSkidder,
-    Forwarder,
-    Gear,
-    MaxLoad,
-    ModelOptions,
-    Operation,
     RubberTiredSkidder,
-    Scenario,
-    Segment,
-    Tires,
-    TrackedSkidder,
 )
 
 #: The most characters of a bad value a line echoes (then "…").
@@ -144,27 +135,17 @@ def _lookup(data: Any, loc: tuple[int | str, ...]) -> tuple[bool, Any]:
 
 def _allowed_fields(raw: Mapping[str, Any], loc: tuple[int | str, ...]) -> list[str]:
     """Field names allowed at the table holding ``loc[-1]``, for "did you mean"."""
-    parent = tuple(p for p in loc[:-1] if not isinstance(p, int))
+    parent = tuple(str(p) for p in loc[:-1] if not isinstance(p, int))
     kind = raw.get("vehicle", {}).get("kind") if isinstance(raw.get("vehicle"), Mapping) else None
-    vehicle_models: dict[str, type[BaseModel]] = {
-        "tracked_skidder": TrackedSkidder,
-        "forwarder": Forwarder,
-        "clambunk_skidder": ClambunkSkidder,
-    }
-    vehicle_model = vehicle_models.get(str(kind), RubberTiredSkidder)
-    models: dict[tuple[str, ...], type[BaseModel]] = {
-        (): Scenario,
-        ("vehicle",): vehicle_model,
-        ("vehicle", "tires"): Tires,
-        ("vehicle", "brakes"): Brakes,
-        ("vehicle", "bogie_tracks"): BogieTracks,
-        ("vehicle", "gears"): Gear,
-        ("operation",): Operation,
-        ("segment",): Segment,
-        ("model",): ModelOptions,
-        ("max_load",): MaxLoad,
-    }
-    model = models.get(parent)
+    model: type[BaseModel] | None
+    if parent == ("vehicle",):
+        model = VEHICLE_MODELS.get(str(kind), RubberTiredSkidder)
+    elif parent[:1] == ("vehicle",):  # a vehicle table: tires, gears, brakes, bogie_tracks
+        table = parent[1] if len(parent) == 2 and parent[1] in VEHICLE_TABLES else None
+        model = SECTION_MODELS.get(table) if table else None
+    else:  # the scenario itself or a top-level section
+        section = ".".join(parent)
+        model = None if section in VEHICLE_TABLES else SECTION_MODELS.get(section)
     return sorted(model.model_fields) if model else []
 
 
