@@ -116,12 +116,30 @@ def allowed_hosts(host: str | None = None, extra: Iterable[str] = ()) -> frozens
     return frozenset(names)
 
 
-class RequestGuard:
+class HTTPMiddleware:
+    """An ASGI middleware for HTTP requests: :meth:`handle` sees each HTTP request; every
+    other scope (lifespan, websocket) passes through to the app untouched."""
+
+    def __init__(self, app: ASGIApp) -> None:
+        self.app = app
+
+    async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
+        if scope["type"] != "http":
+            await self.app(scope, receive, send)
+            return
+        await self.handle(scope, receive, send)
+
+    async def handle(self, scope: Scope, receive: Receive, send: Send) -> None:
+        """Answer (or pass on) one HTTP request."""
+        raise NotImplementedError
+
+
+class RequestGuard(HTTPMiddleware):
     """Host allow-list, same-origin writes, JSON content type, body limit, valid Unicode
     (see the module's docstring)."""
 
     def __init__(self, app: ASGIApp, hosts: frozenset[str] | None = None) -> None:
-        self.app = app
+        super().__init__(app)
         self.hosts = hosts if hosts is not None else allowed_hosts()
 
     def refusal(self, scope: Scope) -> Response | None:
@@ -151,10 +169,7 @@ class RequestGuard:
             return _too_big(limit)
         return None
 
-    async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
-        if scope["type"] != "http":
-            await self.app(scope, receive, send)
-            return
+    async def handle(self, scope: Scope, receive: Receive, send: Send) -> None:
         refused = self.refusal(scope)
         if refused is not None:
             await refused(scope, receive, send)
@@ -243,16 +258,10 @@ def _safe(text: str) -> str:
     return text.encode("utf-8", "replace").decode("utf-8")[:200]
 
 
-class SecurityHeaders:
+class SecurityHeaders(HTTPMiddleware):
     """The security headers of every answer (see the module's docstring)."""
 
-    def __init__(self, app: ASGIApp) -> None:
-        self.app = app
-
-    async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
-        if scope["type"] != "http":
-            await self.app(scope, receive, send)
-            return
+    async def handle(self, scope: Scope, receive: Receive, send: Send) -> None:
         path = scope.get("path", "")
         csp = DOCS_CSP if path.startswith(DOCS_PATHS) else PAGE_CSP
         extra = [
@@ -270,17 +279,11 @@ class SecurityHeaders:
         await self.app(scope, receive, secured)
 
 
-class ServerTiming:
+class ServerTiming(HTTPMiddleware):
     """ASGI middleware adding ``Server-Timing: app;dur=<ms>`` to every HTTP response: the
     time from the request reaching the app (body included) to the response's start."""
 
-    def __init__(self, app: ASGIApp) -> None:
-        self.app = app
-
-    async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
-        if scope["type"] != "http":
-            await self.app(scope, receive, send)
-            return
+    async def handle(self, scope: Scope, receive: Receive, send: Send) -> None:
         start = time.perf_counter()
 
         async def timed(message: Message) -> None:
@@ -293,17 +296,11 @@ class ServerTiming:
         await self.app(scope, receive, timed)
 
 
-class CatchAll:
+class CatchAll(HTTPMiddleware):
     """An unexpected error as a 500 problem without trace, logged once with its trace;
     every other error answer logged once, one line (see the module's docstring)."""
 
-    def __init__(self, app: ASGIApp) -> None:
-        self.app = app
-
-    async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
-        if scope["type"] != "http":
-            await self.app(scope, receive, send)
-            return
+    async def handle(self, scope: Scope, receive: Receive, send: Send) -> None:
         started = False
         where = f"{scope.get('method')} {scope.get('path')}"
 
