@@ -9,6 +9,7 @@ which :func:`skidpc.scenario.variants.invalid_variants` calls too. Lines read
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -147,12 +148,20 @@ def _family(sc: Scenario) -> str | None:
             "machines; a tracked_skidder takes its traction from the crawler model "
             "(remove model.traction)"
         )
-    for name in WHEELED_OPERATION_FIELDS:
-        value = getattr(sc.operation, name)
+    return _not_tracked(
+        sc.operation, "operation", WHEELED_OPERATION_FIELDS, "the braking analysis is"
+    )
+
+
+def _not_tracked(table: object, section: str, names: Iterable[str], what: str) -> str | None:
+    """The first of the wheeled-only fields ``names`` given in ``table`` of a tracked
+    machine, refused: "``what`` for wheeled machines"."""
+    for name in names:
+        value = getattr(table, name)
         if value is not None:
             return (
-                f"operation.{name} = {value!r}: the braking analysis is for wheeled "
-                "machines; a tracked_skidder does not take it"
+                f"{section}.{name} = {value!r}: {what} for wheeled machines; a "
+                "tracked_skidder does not take it"
             )
     return None
 
@@ -184,13 +193,7 @@ def _max_load(sc: Scenario) -> str | None:
             "every segment (the rut analysis)"
         )
     if sc.is_tracked:
-        for name in WHEELED_MAX_LOAD_FIELDS:
-            value = getattr(ml, name)
-            if value is not None:
-                return (
-                    f"max_load.{name} = {value!r}: axle loads are for wheeled machines; a "
-                    "tracked_skidder does not take it"
-                )
+        return _not_tracked(ml, "max_load", WHEELED_MAX_LOAD_FIELDS, "axle loads are")
     return None
 
 
