@@ -6,7 +6,7 @@ through :func:`validate_scenario`, which raises only :class:`ScenarioError`.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from typing import Any, TypeVar
 
 from pydantic import BaseModel, TypeAdapter, ValidationError
@@ -18,6 +18,7 @@ from .schema import Scenario
 _ADAPTER: TypeAdapter[Scenario] = TypeAdapter(Scenario)
 
 M = TypeVar("M", bound=BaseModel)
+T = TypeVar("T")
 
 #: Added to a problem found only once an SI scenario is converted to US units.
 US_FORM_NOTE = " (once converted to US units)"
@@ -32,18 +33,30 @@ def _problems(exc: ValidationError, raw: Mapping[str, Any]) -> list[str]:
     return problems
 
 
-def _validate(raw: Any, source: str) -> Scenario:
-    if not isinstance(raw, Mapping):
-        raise ScenarioError(source, ["the scenario must be a table (TOML) or an object (JSON)"])
-    problems = _find_non_finite(raw)
+def _checked(
+    validate: Callable[[dict[str, Any]], T],
+    data: Mapping[str, Any],
+    source: str,
+    unexpected: tuple[type[Exception], ...] = (),
+) -> T:
+    """``validate(dict(data))``, its problems (and non-finite numbers, and the
+    ``unexpected`` errors) raised as :class:`ScenarioError` lines."""
+    problems = _find_non_finite(data)
     if problems:
         raise ScenarioError(source, problems)
     try:
-        return _ADAPTER.validate_python(dict(raw))
+        return validate(dict(data))
     except ValidationError as exc:
-        raise ScenarioError(source, _problems(exc, raw)) from None
-    except (ArithmeticError, ValueError, TypeError, RecursionError) as exc:  # never seen
+        raise ScenarioError(source, _problems(exc, data)) from None
+    except unexpected as exc:  # never seen
         raise ScenarioError(source, [f"cannot be validated: {exc}"]) from None
+
+
+def _validate(raw: Any, source: str) -> Scenario:
+    if not isinstance(raw, Mapping):
+        raise ScenarioError(source, ["the scenario must be a table (TOML) or an object (JSON)"])
+    unexpected = (ArithmeticError, ValueError, TypeError, RecursionError)
+    return _checked(_ADAPTER.validate_python, raw, source, unexpected)
 
 
 def us_form(sc: Scenario, source: str = "scenario") -> Scenario:
@@ -70,13 +83,7 @@ def validate_scenario(raw: Any, source: str = "scenario") -> Scenario:
 
 def validate_table(model: type[M], data: Mapping[str, Any], source: str = "model_copy") -> M:
     """Validate one scenario table (``model_copy(update=...)``); paths are the table's."""
-    problems = _find_non_finite(data)
-    if problems:
-        raise ScenarioError(source, problems)
-    try:
-        return model.model_validate(dict(data))
-    except ValidationError as exc:
-        raise ScenarioError(source, _problems(exc, data)) from None
+    return _checked(model.model_validate, data, source)
 
 
 def scenario_json_schema() -> dict[str, Any]:
