@@ -196,17 +196,7 @@ def rigid_log_terms(
     return H, l3, g, c
 
 
-def rigid_log_fits(
-    hitch_height: Any,
-    log_length: Any,
-    hold_distance: Any,
-    log_cg_distance: Any,
-    butt_first: Any,
-    units: UnitSystem,
-) -> BoolArray:
-    """:func:`rigid_log_valid` of a scenario's values in the file's ``units``."""
-    terms = rigid_log_terms(
-        hitch_height, log_length, hold_distance, log_cg_distance, butt_first, units
-    )
+def rigid_log_fits(terms: tuple[Any, Any, Any, Any]) -> BoolArray:
+    """:func:`rigid_log_valid` of :func:`rigid_log_terms` (H, l3, g, c), as a boolean array."""
     with np.errstate(all="ignore"):
         return np.asarray(rigid_log_valid(*terms))

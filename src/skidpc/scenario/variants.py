@@ -151,7 +151,7 @@ class _Variants:
         fits = rules.arch_fits(
             hitch_height, log_length, units, tracked=isinstance(self.base.vehicle, TrackedSkidder)
         )
-        rigid_fits = rules.rigid_log_fits(
+        terms = rules.rigid_log_terms(
             hitch_height,
             log_length,
             self.get("operation", None, "hold_distance"),
@@ -159,6 +159,7 @@ class _Variants:
             self.get("operation", None, "butt_first"),
             units,
         )
+        rigid_fits = rules.rigid_log_fits(terms)
         return ok & (~uses_arch | fits) & (~rigid | rigid_fits)
 
     def _extension_rules(self) -> BoolArray:
