@@ -42,6 +42,14 @@ def _record(code: str, template: str, advice: str, direction: Any = None) -> Che
     return Check(code, template, advice, direction)
 
 
+def _instability(direction: str) -> tuple[Check, Check]:
+    """The front and the rear axle's instability checks of one direction."""
+    return (
+        _record("instability_front_tires", _INSTABILITY_FRONT, _INSTABLE, direction),
+        _record("instability_rear_tires", _INSTABILITY_REAR, _INSTABLE, direction),
+    )
+
+
 #: The checks in the order they run within a segment (model-notes §3.2–§3.5, with the
 #: extensions' checks where C-1, C-2 and C-4 place them); ``WheeledSegments.failure`` is
 #: 1 + the index of the first failing one.
@@ -53,8 +61,7 @@ CHECKS: tuple[Check, ...] = (
         "lower the hold point (hitch_height) or model the load as whole trees",
         "loaded",
     ),  # C-4 q <= 0
-    _record("instability_front_tires", _INSTABILITY_FRONT, _INSTABLE, "loaded"),  # N1 < 100
-    _record("instability_rear_tires", _INSTABILITY_REAR, _INSTABLE, "loaded"),  # N2 <= 0
+    *_instability("loaded"),  # N1 < 100, N2 <= 0
     _record(
         "tire_load_exceeded",
         "Rated tire load exceeded on segment {j}: traction equations are not valid",
@@ -70,8 +77,7 @@ CHECKS: tuple[Check, ...] = (
         _capacity_excess,
     ),
     _record("insufficient_traction", _WEAK, _WEAK_ADVICE, "loaded"),  # C-1
-    _record("instability_front_tires", _INSTABILITY_FRONT, _INSTABLE, "unloaded"),  # N5 < 100
-    _record("instability_rear_tires", _INSTABILITY_REAR, _INSTABLE, "unloaded"),  # N6 <= 0
+    *_instability("unloaded"),  # N5 < 100, N6 <= 0
     _record(
         "adverse_slope_too_steep",
         "Adverse slope too steep to climb (unloaded) on segment {j}",
