@@ -222,7 +222,8 @@ def describe_error(err: Mapping[str, Any], raw: Mapping[str, Any]) -> str:
 MAX_DEPTH = 8
 
 
-def _has_lone_surrogate(text: str) -> bool:
+def has_lone_surrogate(text: str) -> bool:
+    """True when ``text`` holds a lone surrogate: it does not encode as UTF-8."""
     try:
         text.encode("utf-8")
     except UnicodeEncodeError:
@@ -249,7 +250,7 @@ def _find_non_finite(data: Any, loc: tuple[int | str, ...] = ()) -> list[str]:
                 f"{format_path(at)} = {shown(value)}: out of range (no field takes a number "
                 f"this large; integers are taken up to ±2**53 = {MAX_INTEGER})"
             )
-        elif isinstance(value, str) and _has_lone_surrogate(value):
+        elif isinstance(value, str) and has_lone_surrogate(value):
             out.append(
                 f"{format_path(at)} = {shown(value)}: not valid Unicode text (a lone "
                 "surrogate); the scenario's text must encode as UTF-8"
@@ -258,7 +259,7 @@ def _find_non_finite(data: Any, loc: tuple[int | str, ...] = ()) -> list[str]:
             out.append(f"{format_path(at)}: nested too deeply for a scenario")
         elif isinstance(value, Mapping):
             for k in value:
-                if isinstance(k, str) and _has_lone_surrogate(k):
+                if isinstance(k, str) and has_lone_surrogate(k):
                     out.append(
                         f"{format_path(at) or 'scenario'}: the field name {shown(k)} is not "
                         "valid Unicode text (a lone surrogate)"

@@ -28,6 +28,8 @@ from urllib.parse import urlsplit
 from starlette.responses import Response
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
+from ..scenario.errors import has_lone_surrogate
+
 MAX_BODY_BYTES = 1_000_000
 PROBLEM = "application/problem+json"
 LOG = logging.getLogger("skidpc.web")
@@ -236,22 +238,14 @@ def surrogate_paths(body: bytes) -> list[str]:
         if isinstance(value, dict):
             for key, item in value.items():
                 sub = f"{path}.{key}" if path else str(key)
-                if _has_surrogate(str(key)):
+                if has_lone_surrogate(str(key)):
                     out.append(f"{_safe(sub)}: a key with a lone surrogate (not valid Unicode)")
                 stack.append((sub, item))
         elif isinstance(value, list):
             stack.extend((f"{path}[{i + 1}]", item) for i, item in enumerate(value))
-        elif isinstance(value, str) and _has_surrogate(value):
+        elif isinstance(value, str) and has_lone_surrogate(value):
             out.append(f"{_safe(path) or 'body'}: text with a lone surrogate (not valid Unicode)")
     return sorted(out)
-
-
-def _has_surrogate(text: str) -> bool:
-    try:
-        text.encode("utf-8")
-    except UnicodeEncodeError:
-        return True
-    return False
 
 
 def _safe(text: str) -> str:
