@@ -63,6 +63,16 @@ class Kind(StrEnum):
     clambunk_skidder = "clambunk_skidder"
 
 
+#: The options and arguments several commands take, each defined once.
+ScenarioFilesArgument = Annotated[
+    list[Path], typer.Argument(help="Scenario files (.toml or .json).")
+]
+OutputUnitsOption = Annotated[Units | None, typer.Option("--units", help="Units of the output.")]
+TableJsonOption = Annotated[ListFormat, typer.Option("--format", help="table or json.")]
+OutputOption = Annotated[
+    Path | None,
+    typer.Option("-o", "--output", help="Write to this file instead of the terminal."),
+]
 CatalogOption = Annotated[
     list[Path] | None,
     typer.Option(

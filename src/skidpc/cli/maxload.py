@@ -9,13 +9,22 @@ from typing import Annotated
 
 import typer
 
-from .common import EXIT_MODEL_ERROR, EXIT_OK, CatalogOption, ListFormat, Units, console, load_all
+from .common import (
+    EXIT_MODEL_ERROR,
+    EXIT_OK,
+    CatalogOption,
+    ListFormat,
+    OutputUnitsOption,
+    TableJsonOption,
+    console,
+    load_all,
+)
 
 
 def maxload_command(
     file: Annotated[Path, typer.Argument(help="Scenario file (.toml or .json).")],
-    units: Annotated[Units | None, typer.Option("--units", help="Units of the output.")] = None,
-    fmt: Annotated[ListFormat, typer.Option("--format", help="table or json.")] = ListFormat.table,
+    units: OutputUnitsOption = None,
+    fmt: TableJsonOption = ListFormat.table,
     catalog: CatalogOption = None,
 ) -> None:
     """The maximum load for the conditions: the largest turn weight every segment lets

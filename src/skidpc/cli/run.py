@@ -15,7 +15,10 @@ from .common import (
     EXIT_OK,
     CatalogOption,
     Format,
+    OutputOption,
+    OutputUnitsOption,
     RutFormat,
+    ScenarioFilesArgument,
     Units,
     console,
     emit,
@@ -79,7 +82,7 @@ def _print_tables(trails: list[Trail], output: Path | None) -> None:
 
 
 def run_command(
-    files: Annotated[list[Path], typer.Argument(help="Scenario files (.toml or .json).")],
+    files: ScenarioFilesArgument,
     units: Annotated[
         Units | None,
         typer.Option("--units", help="Units of the output (default: each scenario's own)."),
@@ -91,10 +94,7 @@ def run_command(
             help="table, json, csv or xlsx (default: table, or xlsx when -o ends in .xlsx).",
         ),
     ] = None,
-    output: Annotated[
-        Path | None,
-        typer.Option("-o", "--output", help="Write to this file instead of the terminal."),
-    ] = None,
+    output: OutputOption = None,
     plot: Annotated[
         Path | None,
         typer.Option(
@@ -132,7 +132,7 @@ def run_command(
 
 
 def validate_command(
-    files: Annotated[list[Path], typer.Argument(help="Scenario files (.toml or .json).")],
+    files: ScenarioFilesArgument,
     catalog: CatalogOption = None,
 ) -> None:
     """Check scenario files without running them (exit 2 when one is invalid)."""
@@ -160,7 +160,7 @@ def rut_command(
     file: Annotated[
         Path, typer.Argument(help="Scenario file with max_rut_depth on every segment.")
     ],
-    units: Annotated[Units | None, typer.Option("--units", help="Units of the output.")] = None,
+    units: OutputUnitsOption = None,
     fmt: Annotated[
         RutFormat, typer.Option("--format", help="table, json or csv.")
     ] = RutFormat.table,

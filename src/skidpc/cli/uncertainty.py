@@ -14,7 +14,18 @@ from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 
-from .common import EXIT_OK, CatalogOption, Units, console, emit, fail_invalid, lazy_resolver
+from .common import (
+    EXIT_OK,
+    CatalogOption,
+    ListFormat,
+    OutputOption,
+    TableJsonOption,
+    Units,
+    console,
+    emit,
+    fail_invalid,
+    lazy_resolver,
+)
 
 if TYPE_CHECKING:  # pragma: no cover
     from rich.progress import Progress
@@ -26,11 +37,6 @@ class McFormat(StrEnum):
     table = "table"
     json = "json"
     xlsx = "xlsx"
-
-
-class TextFormat(StrEnum):
-    table = "table"
-    json = "json"
 
 
 class Method(StrEnum):
@@ -131,10 +137,7 @@ def mc_command(
         McFormat | None,
         typer.Option("--format", help="table, json or xlsx (default: xlsx when -o ends in .xlsx)."),
     ] = None,
-    output: Annotated[
-        Path | None,
-        typer.Option("-o", "--output", help="Write to this file instead of the terminal."),
-    ] = None,
+    output: OutputOption = None,
     plot: PlotOption = None,
     catalog: CatalogOption = None,
 ) -> None:
@@ -195,7 +198,7 @@ def sensitivity_command(
     ] = None,
     seed: SeedOption = 1,
     units: UnitsOption = None,
-    fmt: Annotated[TextFormat, typer.Option("--format", help="table or json.")] = TextFormat.table,
+    fmt: TableJsonOption = ListFormat.table,
     out: Annotated[
         Path | None, typer.Option("-o", "--file", help="Write to this file instead.")
     ] = None,
@@ -225,7 +228,7 @@ def sensitivity_command(
         from ..plotting import plot_sensitivity
 
         _write(lambda path: plot_sensitivity(result, path), plot)
-    if fmt is TextFormat.json:
+    if fmt is ListFormat.json:
         emit(result.to_json() + "\n", out)
     else:
         from ..report import sensitivity_render
