@@ -6,6 +6,7 @@ loads, C-1 traction models, C-4 rigid log, C-5 bogie tracks; C-2 braking in
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
@@ -107,10 +108,16 @@ class _Axles:
     rear_bd: tuple[FloatArray, FloatArray]
     deflection_ratio: FloatArray
 
-    def _gt(self, C: FloatArray, S: Any, ratio: FloatArray, bd: tuple[Any, Any]) -> FloatArray:
-        if self.method == "ashmore":
-            return tires.gross_thrust_coefficient(C, S, ratio)
-        return traction_models.gross_traction(
+    def _model(
+        self,
+        coefficient: Callable[..., FloatArray],
+        C: FloatArray,
+        S: Any,
+        ratio: FloatArray,
+        bd: tuple[Any, Any],
+    ) -> FloatArray:
+        """``coefficient`` (a C-1 function of :mod:`traction_models`) of this method."""
+        return coefficient(
             self.method,
             C,
             S,
@@ -120,18 +127,15 @@ class _Axles:
             diameter=bd[1],
         )
 
+    def _gt(self, C: FloatArray, S: Any, ratio: FloatArray, bd: tuple[Any, Any]) -> FloatArray:
+        if self.method == "ashmore":
+            return tires.gross_thrust_coefficient(C, S, ratio)
+        return self._model(traction_models.gross_traction, C, S, ratio, bd)
+
     def _mr(self, C: FloatArray, S: Any, ratio: FloatArray, bd: tuple[Any, Any]) -> FloatArray:
         if self.method == "ashmore":
             return tires.motion_resistance_coefficient(C, ratio)
-        return traction_models.motion_resistance(
-            self.method,
-            C,
-            S,
-            ratio,
-            deflection_ratio=self.deflection_ratio,
-            width=bd[0],
-            diameter=bd[1],
-        )
+        return self._model(traction_models.motion_resistance, C, S, ratio, bd)
 
     def resistance(self, S: Any) -> tuple[FloatArray, FloatArray]:
         """Motion resistance coefficients (front, rear) at slip S."""

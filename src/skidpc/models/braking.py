@@ -243,11 +243,15 @@ def free_rolling_force(
     >>> print(f"{float(free_rolling_force(1e4, 1e4, 0.1, 0.1, 0, 20000, np.arctan(-0.2))):.1f}")
     -1922.3
     """
-    return (
-        _f(front_load) * _f(front_resistance)
-        + _f(rear_load) * _f(rear_resistance)
-        + _f(tangential)
-        + _f(machine_weight) * np.sin(_f(slope_rad))
+    # the braking force with both axles rolling: e = MR(0) (:func:`braking_coefficient`)
+    return braking_force(
+        front_resistance,
+        rear_resistance,
+        front_load,
+        rear_load,
+        tangential,
+        machine_weight,
+        slope_rad,
     )
 
 
