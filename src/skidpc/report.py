@@ -23,17 +23,19 @@ if TYPE_CHECKING:  # pragma: no cover
 #: are what a planner reads (speeds, stresses and lengths to 0.1, slip in % to 0.1);
 #: forces are :data:`FORCE_DECIMALS`. Values keep full precision (JSON, CSV, workbook
 #: cells, the page's hover); slip is given in percent.
-WHEELED_DIRECTION_ROWS: list[tuple[str, str, str, int]] = [
+_MOTION_ROWS: list[tuple[str, str, str, int]] = [
     ("speed", "Speed", "speed", 1),
     ("slip", "Slip", "percent", 1),
+]  # every machine's, wheeled or tracked; then each family's own
+WHEELED_DIRECTION_ROWS: list[tuple[str, str, str, int]] = [
+    *_MOTION_ROWS,
     ("front_load", "Front axle load", "force", 0),
     ("rear_load", "Rear axle load", "force", 0),
     ("contact_stress_front", "Mean contact stress, front", "pressure", 1),
     ("contact_stress_rear", "Mean contact stress, rear", "pressure", 1),
 ]
 TRACKED_DIRECTION_ROWS: list[tuple[str, str, str, int]] = [
-    ("speed", "Speed", "speed", 1),
-    ("slip", "Slip", "percent", 1),
+    *_MOTION_ROWS,
     ("resultant_location", "Resultant location", "machine_length", 1),
     ("contact_length", "Track contact length", "machine_length", 1),
     ("max_pressure", "Maximum track pressure", "pressure", 1),
