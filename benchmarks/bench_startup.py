@@ -4,6 +4,7 @@ Every command should start at once (issue 10): ``skidpc --version`` and ``skidpc
 within 0.1 s of a Python that only imports numpy and pydantic, ``skidpc run`` within
 0.2 s of it. Each command runs in a fresh subprocess, the runs interleaved, after one
 warm-up run each; the table shows the median wall time of ``--runs`` runs (default 10).
+The package is byte-compiled first (see :func:`precompile`).
 
     python benchmarks/bench_startup.py [--runs 10]
 
@@ -50,6 +51,23 @@ def wall_time(command: list[str]) -> float:
     return elapsed
 
 
+def precompile() -> str:
+    """Byte-compile the skidpc package, as ``pip install`` does for a regular install and
+    the first run does for an editable one. Without it, where PYTHONDONTWRITEBYTECODE is
+    set (as on some CI and sandbox machines), every run compiles skidpc's sources again
+    (about 60 ms), which is not what a user's machine does."""
+    import compileall
+    import importlib.util
+
+    spec = importlib.util.find_spec("skidpc")
+    if spec is None or not spec.submodule_search_locations:
+        return "skidpc not found to precompile"
+    folder = next(iter(spec.submodule_search_locations))
+    ok = compileall.compile_dir(folder, quiet=1)
+    flag = " (PYTHONDONTWRITEBYTECODE set)" if os.environ.get("PYTHONDONTWRITEBYTECODE") else ""
+    return f"skidpc byte-compiled{flag}" if ok else "byte-compiling skidpc failed"
+
+
 def load_average() -> str:
     """The 1-minute load average (other work on the machine inflates every figure)."""
     return f"{os.getloadavg()[0]:.2f}" if hasattr(os, "getloadavg") else "?"
@@ -73,6 +91,7 @@ def main() -> int:
         f"skidpc validate {EXAMPLE}": ([*skidpc, "validate", EXAMPLE], 0.1),
         f"skidpc run {EXAMPLE}": ([*skidpc, "run", EXAMPLE], 0.2),
     }
+    compiled = precompile()
     load_before = load_average()
     times: dict[str, list[float]] = {name: [] for name in commands}
     for command, _ in commands.values():  # warm-up: bytecode caches, file system
@@ -84,7 +103,7 @@ def main() -> int:
     base = medians[base_name]
 
     print(f"skidpc start-up: median of {args.runs} runs each ({' '.join(skidpc)})")
-    print(f"load average {load_before} before, {load_average()} after")
+    print(f"load average {load_before} before, {load_average()} after; {compiled}")
     width = max(len(name) for name in commands)
     print(f"{'command':<{width}}  {'median s':>8}  {'- base s':>8}  {'target':>7}  result")
     failed = False
