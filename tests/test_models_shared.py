@@ -385,9 +385,16 @@ def vb_slip_search(f):
 
 
 def _broadcast_rows(values, rows, s):
-    v = np.asarray(values)[rows]
-    s = np.asarray(s, dtype=float)
-    return v.reshape(v.shape + (1,) * max(s.ndim - v.ndim, 0)), s
+    # elementwise, as slip_search's net force must be: S is (n,) or (k, n)
+    return np.asarray(values)[rows], np.asarray(s, dtype=float)
+
+
+@pytest.fixture(params=["bisection", "grid scan"])
+def search_path(request, monkeypatch):
+    """Each search test runs both ways of finding the first positive grid point: the
+    bisection (many problems) and one evaluation of the whole grid (a few problems)."""
+    monkeypatch.setattr(traction, "SCAN_POINTS", 0 if request.param == "bisection" else 10**9)
+    return request.param
 
 
 def linear_net_force(roots):
@@ -440,7 +447,7 @@ def assert_same_as_vb(f, n):
     assert np.all(np.isnan(slip[ref_failed]))
 
 
-def test_slip_search_literal_values():
+def test_slip_search_literal_values(search_path):
     # F > 0 everywhere: S = 0.10000001 (F > 0) -> back to 0.09000001, fine 0.09100001
     # root 0.1234: coarse 0.13000001 -> back 0.12000001 -> 0.12100001 .. 0.12400001
     # root 0.12000002 (just above coarse 0.12000001): coarse 0.13000001 -> fine 0.12100001
@@ -459,7 +466,7 @@ def test_slip_search_literal_values():
     assert s[0] == 0.09000001 + 0.01 - 0.01 + 0.001
 
 
-def test_slip_search_matches_vb_loop_linear():
+def test_slip_search_matches_vb_loop_linear(search_path):
     s = 0.09000001
     grid = []
     while s <= 0.55:  # coarse values and their fine neighbours, by repeated additions
@@ -482,7 +489,7 @@ def test_slip_search_matches_vb_loop_linear():
     assert_same_as_vb(linear_net_force(roots), roots.size)
 
 
-def test_slip_search_matches_vb_loop_traction_like():
+def test_slip_search_matches_vb_loop_traction_like(search_path):
     rng = np.random.default_rng(20240611)
     n = 400
     c2 = rng.uniform(5, 60, n)
@@ -501,7 +508,7 @@ def test_slip_search_matches_vb_loop_traction_like():
     assert_same_as_vb(f, n)
 
 
-def test_slip_search_step_functions():
+def test_slip_search_step_functions(search_path):
     # F jumps from 0 (not positive) to 1 past a threshold
     thresholds = np.array([0.095, 0.1, 0.10000001, 0.333, 0.45, 0.549])
 
@@ -734,3 +741,23 @@ def test_rut_curve():
             z = math.sqrt(z * z + r * r)
         trips.append(z)
     np.testing.assert_allclose(out, trips, rtol=REL)
+
+
+# ---------------------------------------------------------------------------------------
+# the array helper behind every selection of a case (np.select written out)
+# ---------------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("shape", [(), (1,), (7,), (3, 5)])
+def test_select_is_np_select(shape):
+    from skidpc.models._arrays import select
+
+    rng = np.random.default_rng(7)
+    conditions = [rng.random(shape) < 0.3 for _ in range(3)]
+    float_choices = [rng.normal(size=shape), np.nan, 0.0]
+    int_choices = [1, 2, 3]
+    for choices, default in ((float_choices, rng.normal(size=shape)), (int_choices, 0)):
+        expected = np.select(conditions, choices, default)
+        got = select(conditions, choices, default)
+        assert got.dtype == expected.dtype and got.shape == expected.shape
+        np.testing.assert_array_equal(got, expected)  # NaN where NaN, same bits otherwise

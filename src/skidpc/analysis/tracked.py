@@ -16,6 +16,7 @@ import numpy as np
 import numpy.typing as npt
 
 from ..models import logforces, production, tracks
+from ..models._arrays import select
 from ..models.logforces import LOG_MODELS
 from ..models.rut import track_rut_per_pass
 from ..results import Diagnostic, RunResult, TrackedDirection
@@ -269,7 +270,7 @@ def _direction(
 
     power = [resist1 > dp1, dp1 - cr1 - fgrade <= bo, resist > dp1, dp1 - cr - fgrade <= bo]
     failures = [immobile, search_failed, *power, traction, breakout_traction, spin, slip_bad]
-    failure = np.select(failures, list(range(1, len(failures) + 1)), 0).astype(np.intp)
+    failure = select(failures, list(range(1, len(failures) + 1)), 0).astype(np.intp)
     return TrackedDirectionArrays(
         gross_weight=gcw,
         resultant_location=xr,
@@ -364,9 +365,9 @@ def tracked_segments(x: TrackedInputs) -> TrackedSegments:
         travel = production.segment_travel_time(a["distance"], V2, V3)
     failure = np.where(unloaded.failure > 0, unloaded.failure, loaded.failure)
     failure = np.where(lifts_off, LIFTS_OFF, failure)
-    direction = np.select(
-        [lifts_off, unloaded.failure > 0, loaded.failure > 0], [1, 0, 1], -1
-    ).astype(np.intp)
+    direction = select([lifts_off, unloaded.failure > 0, loaded.failure > 0], [1, 0, 1], -1).astype(
+        np.intp
+    )
     return TrackedSegments(
         log_normal_force=q.reshape(shape),
         log_tangential_force=P2.reshape(shape),

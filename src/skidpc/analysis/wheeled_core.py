@@ -14,6 +14,7 @@ import numpy as np
 import numpy.typing as npt
 
 from ..models import logforces, production, tires, traction, traction_models
+from ..models._arrays import select
 from ..models.traction_models import DEFAULT_DEFLECTION_RATIO
 from . import braking
 from .braking import Braking
@@ -344,7 +345,7 @@ def wheeled_segments(x: WheeledInputs) -> WheeledSegments:
         contact_stress_rear=_rear_contact_stress(a, N2),
         unloaded_contact_stress_rear=_rear_contact_stress(a, N6),
         travel_time=production.segment_travel_time(a["distance"], V2, V3),
-        failure=np.select(failures, list(range(1, len(failures) + 1)), 0),
+        failure=select(failures, list(range(1, len(failures) + 1)), 0),
         capacity_excess=C4,
         min_speed=a["min_speed"],
         rear_bd=_rear_geometry(a)[0],

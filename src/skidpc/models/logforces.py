@@ -15,6 +15,8 @@ from typing import NamedTuple
 import numpy as np
 import numpy.typing as npt
 
+from ._arrays import select
+
 ArrayLike = npt.ArrayLike
 FloatArray = npt.NDArray[np.float64]
 
@@ -277,9 +279,7 @@ def log_forces(
     empty = Wt == 0
     cases = [model == 2, empty, model == 3, model == 0]
     return LogForces(
-        np.select(cases, [np.nan, 0.0, rigid.normal, arch.normal], ground.normal),
-        np.select(cases, [full.vertical, 0.0, rigid.vertical, arch.vertical], ground.vertical),
-        np.select(
-            cases, [full.tangential, 0.0, rigid.tangential, arch.tangential], ground.tangential
-        ),
+        select(cases, [np.nan, 0.0, rigid.normal, arch.normal], ground.normal),
+        select(cases, [full.vertical, 0.0, rigid.vertical, arch.vertical], ground.vertical),
+        select(cases, [full.tangential, 0.0, rigid.tangential, arch.tangential], ground.tangential),
     )

@@ -11,6 +11,8 @@ from __future__ import annotations
 import numpy as np
 import numpy.typing as npt
 
+from ._arrays import select
+
 ArrayLike = npt.ArrayLike
 FloatArray = npt.NDArray[np.float64]
 
@@ -55,7 +57,7 @@ def contact_stress_factor(ply_rating: ArrayLike) -> FloatArray:
     """
     pr = np.asarray(ply_rating, dtype=float)
     k = CONTACT_STRESS_FACTORS
-    return np.select(
+    return select(
         [pr <= 6, pr < 10, pr < 16],
         [k["PR <= 6"], k["6 < PR < 10"], k["10 <= PR < 16"]],
         k["PR >= 16"],

@@ -162,12 +162,21 @@ class SlipSearch(NamedTuple):
 
 
 def _first_positive_scan(values: FloatArray, net_force: NetForce) -> npt.NDArray[np.intp]:
-    """As :func:`_first_positive`, by evaluating every column: for a net force that need
+    """As :func:`_first_positive`, by evaluating every column, all in one call of
+    ``net_force`` (on the (m, n) transpose, one row per trial). For a net force that need
     not increase with the slip (Brixius's, whose 0.5·s/√Bn resistance term makes it fall
-    past a peak), the literal step-by-step scan of SkidPC's loop."""
+    past a peak) it is the literal step-by-step scan of SkidPC's loop; for an increasing one
+    it finds what the bisection finds, in one evaluation instead of log2(m) + 1, which is
+    quicker for a few problems."""
     n, m = values.shape
-    positive = np.stack([net_force(values[:, k]) > 0 for k in range(m)], axis=1)
+    positive = np.asarray(net_force(values.T) > 0).T
     return np.where(positive.any(axis=1), np.argmax(positive, axis=1), m).astype(np.intp)
+
+
+#: Trial points (problems x grid columns) up to which one evaluation of the whole grid is
+#: cheaper than the bisection's few evaluations of one point per problem (NumPy's cost per
+#: call dominates small arrays); both give the same first positive point of an increasing F.
+SCAN_POINTS = 4096
 
 
 def slip_search(
@@ -178,10 +187,12 @@ def slip_search(
     SkidPC steps the slip from 0.09000001 by 0.01 until the net force F(S) turns
     positive, steps back and climbs again by 0.001, and fails past 0.55. F increases
     with S, so the answer is the first point of the same floating-point grid where
-    F > 0; it is found by bisection on the grid (6 + 4 evaluations).
+    F > 0; it is found by bisection on the grid (6 + 4 evaluations), or for a few problems
+    (up to :data:`SCAN_POINTS` trial points) by one evaluation of the whole grid, which
+    gives the same point.
 
-    net_force : ``F(S)``, net force [lb] of the n problems at slips S (shape (n,)); must
-        increase with S.
+    net_force : ``F(S)``, net force [lb] of the n problems at slips S, elementwise: S has
+        shape (n,), or (k, n) for k trial slips of each problem; must increase with S.
     n : number of problems.
     start : first slip of the search (:func:`slip_grid`).
     monotone : F increases with S (SkidPC's Ashmore model, Wismer–Luth); False scans every
@@ -200,15 +211,19 @@ def slip_search(
     >>> window = lambda s: np.where((s > 0.2) & (s < 0.3), 1.0, -1.0)
     >>> print(f"{slip_search(window, 1, monotone=False).slip[0]:.8f}")
     0.20000001
-    >>> bool(slip_search(window, 1).failed[0])  # the bisection misses the window
+    >>> bool(slip_search(window, 100).failed.all())  # 100 problems: bisected, missed
     True
     """
     coarse, fine = slip_grid(start)
-    first = _first_positive if monotone else _first_positive_scan
-    k = first(np.broadcast_to(coarse, (n, coarse.size)), net_force)
+
+    def first(values: FloatArray) -> npt.NDArray[np.intp]:
+        scan = not monotone or values.size <= SCAN_POINTS
+        return (_first_positive_scan if scan else _first_positive)(values, net_force)
+
+    k = first(np.broadcast_to(coarse, (n, coarse.size)))
     failed = k >= coarse.size
     fine_rows = fine[np.minimum(k, coarse.size - 1)]
-    m = first(fine_rows, net_force)
+    m = first(fine_rows)
     slip = np.where(failed, np.nan, fine_rows[np.arange(n), np.minimum(m, fine.shape[1] - 1)])
     return SlipSearch(slip, failed)
 

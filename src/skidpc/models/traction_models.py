@@ -25,6 +25,8 @@ from collections.abc import Callable
 import numpy as np
 import numpy.typing as npt
 
+from ._arrays import select
+
 ArrayLike = npt.ArrayLike
 FloatArray = npt.NDArray[np.float64]
 BoolArray = npt.NDArray[np.bool_]
@@ -248,7 +250,7 @@ def _dispatch(method: str | ArrayLike, models: dict[str, Callable[[], FloatArray
     names = list(values)
     out = values[names[-1]]
     if len(names) > 1:
-        out = np.select(
+        out = select(
             [codes == traction_method_code(name) for name in names[:-1]],
             [values[name] for name in names[:-1]],
             out,

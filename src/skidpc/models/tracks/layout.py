@@ -15,6 +15,7 @@ from typing import NamedTuple
 import numpy as np
 import numpy.typing as npt
 
+from .._arrays import select
 from ._common import ArrayLike, FloatArray, _f
 
 #: Track layout constants (``CrawlerAnalysis``): a rigid track has rollers plus the
@@ -64,24 +65,24 @@ def _points(
     pad = i == 0
     with np.errstate(invalid="ignore", divide="ignore"):
         # SEGS >= 3
-        x3 = np.select(
+        x3 = select(
             [i == 1, i == 2, i == Bk - 1, i == Bk],
             [0.0 * Lc, sp + 0.0 * Lc, Lc - sp, Lc],
             sp + ro * (i - 2),
         )
-        a3 = np.select(
+        a3 = select(
             [(i == 1) | (i == Bk), (i == 2) | (i == Bk - 1)],
             [(sp / 2.0) * bc * 2.0, (sp + ro) * bc],
             bc * ro * 2.0,
         )
         # SEGS == 2
-        x2 = np.select([i == 1, i == 2], [0.0 * Lc, Lc / 2.0], Lc)
+        x2 = select([i == 1, i == 2], [0.0 * Lc, Lc / 2.0], Lc)
         a2 = np.where(i == 2, Lc * bc, Lc * bc / 2.0)
         # SEGS <= 1
         x1 = np.where(i == 1, 0.0 * Lc, Lc)
         a1 = Lc * bc
-        positions = np.select([sg >= 3, sg >= 2], [x3, x2], x1)
-        areas = np.select([sg >= 3, sg >= 2], [a3, a2], a1 + 0.0 * x1)
+        positions = select([sg >= 3, sg >= 2], [x3, x2], x1)
+        areas = select([sg >= 3, sg >= 2], [a3, a2], a1 + 0.0 * x1)
     positions = np.where(pad, Lc, positions)
     areas = np.where(pad, 0.0, areas)
     return positions, areas

@@ -18,6 +18,7 @@ from typing import NamedTuple
 import numpy as np
 import numpy.typing as npt
 
+from .._arrays import select
 from ._common import ArrayLike, FloatArray, _f
 
 
@@ -128,16 +129,16 @@ def linear_pressure_distribution(
         _f(gross_weight), _f(resultant), _f(track_length), _f(track_width)
     )
     ratio = XR / L
-    case = np.select([ratio < 1.0 / 3.0, ratio <= 2.0 / 3.0], [1, 2], 3).astype(np.intp)
+    case = select([ratio < 1.0 / 3.0, ratio <= 2.0 / 3.0], [1, 2], 3).astype(np.intp)
     with np.errstate(all="ignore"):
         k = 3.0 * G / (b * L)
-        PF = np.select([case == 1, case == 2], [G / (3.0 * b * XR), k * (2.0 / 3.0 - ratio)], 0.0)
-        PR = np.select(
+        PF = select([case == 1, case == 2], [G / (3.0 * b * XR), k * (2.0 / 3.0 - ratio)], 0.0)
+        PR = select(
             [case == 2, case == 3],
             [k * (ratio - 1.0 / 3.0), G / (3.0 * b * L * (1.0 - ratio))],
             0.0,
         )
-    LCL = np.select([case == 1, case == 2], [3.0 * XR, L], L - 3.0 * L * (ratio - 2.0 / 3.0))
+    LCL = select([case == 1, case == 2], [3.0 * XR, L], L - 3.0 * L * (ratio - 2.0 / 3.0))
     return PressureDistribution(PF, PR, LCL, case)
 
 

@@ -17,6 +17,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from .._arrays import select
 from ._common import ArrayLike, BoolArray, FloatArray, _f
 
 #: Average track pressure [psi] that separates the two fine-soil curve sets.
@@ -212,7 +213,7 @@ def coarse_drawbar_pull_coefficient(track_numeric: ArrayLike) -> FloatArray:
         lg = np.log(pit) / COARSE_LOG_DIVISOR
     conds = [pit <= bound for bound, _, _ in COARSE_DRAWBAR_PULL]
     values = [a + b * lg for _, a, b in COARSE_DRAWBAR_PULL]
-    return np.select(conds, values, COARSE_DRAWBAR_PULL_MAX)
+    return select(conds, values, COARSE_DRAWBAR_PULL_MAX)
 
 
 def coarse_motion_resistance_coefficient(drawbar_pull_coefficient: ArrayLike) -> FloatArray:
