@@ -78,12 +78,12 @@ def test_output_is_a_folder(scenario: Path, tmp_path: Path) -> None:
     one_line_refusal(invoke("run", scenario, "-o", tmp_path), "is a folder")
 
 
-@pytest.mark.parametrize("command", ["run", "validate", "rut"])
+@pytest.mark.parametrize("command", ["run", "validate", "rut", "maxload"])
 def test_a_folder_as_input(tmp_path: Path, command: str) -> None:
     one_line_refusal(invoke(command, tmp_path), "is a folder")
 
 
-@pytest.mark.parametrize("command", ["run", "validate", "rut"])
+@pytest.mark.parametrize("command", ["run", "validate", "rut", "maxload"])
 def test_an_empty_file(tmp_path: Path, command: str) -> None:
     empty = tmp_path / "empty.toml"
     empty.write_bytes(b"")
@@ -138,3 +138,20 @@ def test_a_good_output_is_written(scenario: Path, tmp_path: Path) -> None:
     result = invoke("run", scenario, "--format", "json", "-o", out)
     assert result.exit_code == 0, result.output
     assert out.read_text().startswith("{")
+
+
+def test_compare_checks_its_trail_file(tmp_path: Path) -> None:
+    empty = tmp_path / "empty.toml"
+    empty.write_bytes(b"")
+    presets = ("--preset", "cable-skidder-cat-518-class", "--preset", "forwarder-jd-1110g-class")
+    one_line_refusal(invoke("compare", empty, *presets), "empty.toml", "is empty")
+
+
+def test_batch_output_onto_its_table_refused(tmp_path: Path, scenario: Path) -> None:
+    # (onto the base scenario: a .toml output is already refused as not a results table)
+    table = tmp_path / "variants.csv"
+    table.write_text("operation.turn_weight\n9000\n")
+    before = table.read_bytes()
+    result = invoke("batch", table, "--scenario", scenario, "-o", table)
+    one_line_refusal(result, "refusing to overwrite", "variants.csv")
+    assert table.read_bytes() == before

@@ -187,6 +187,16 @@ def batch_command(
     from ..scenario import ScenarioError
 
     _check_options(output, workers, dask)
+    if output is not None:  # not onto the table or the base scenario
+        from .files import output_problem
+
+        problem = output_problem(
+            output,
+            [table, *([scenario] if scenario else [])],
+            what="an input (the table or --scenario)",
+        )
+        if problem is not None:
+            raise fail_invalid(problem)
     if scenario is not None:  # a bad base is a bad option: exit 2
         _check_base(scenario, catalog, mc is not None)
     try:

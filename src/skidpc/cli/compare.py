@@ -96,6 +96,9 @@ def compare_command(
         raise fail_invalid(unknown_preset(unknown, sorted(machines)))
     cost_of = per_preset("--cost", costs, presets)
     weight_of = per_preset("--turn-weight", turn_weights, presets)
+    from .files import check_files
+
+    check_files([scenario])
     ((path, sc),) = load_all([scenario], catalog)  # the trail itself must be valid
     raw = read_raw(path)
 

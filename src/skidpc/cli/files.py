@@ -53,11 +53,14 @@ def _same_file(a: Path, b: Path) -> bool:
         return a.resolve() == b.resolve()
 
 
-def output_problem(output: Path, inputs: Iterable[Path], option: str = "-o") -> str | None:
-    """Why ``output`` cannot be written, in one line; None if it may be."""
+def output_problem(
+    output: Path, inputs: Iterable[Path], option: str = "-o", what: str = "an input scenario"
+) -> str | None:
+    """Why ``output`` cannot be written, in one line; None if it may be. ``what`` words
+    an input it would overwrite."""
     for source in inputs:
         if _same_file(output, source) if output.exists() else output.resolve() == source.resolve():
-            return f"{option} {output}: is an input scenario; refusing to overwrite it"
+            return f"{option} {output}: is {what}; refusing to overwrite it"
     if output.is_dir():
         return f"{option} {output}: is a folder; give a file name"
     folder = output.parent

@@ -19,6 +19,7 @@ from .common import (
     console,
     load_all,
 )
+from .files import check_files
 
 
 def maxload_command(
@@ -34,6 +35,7 @@ def maxload_command(
     from ..api import max_load
     from ..report import max_load_table
 
+    check_files([file])
     ((path, sc),) = load_all([file], catalog)
     system = units.value if units else sc.units
     found = max_load(sc, system)
