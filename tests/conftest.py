@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import copy
+import os
 import socket
 import tempfile
 import threading
@@ -107,5 +108,51 @@ def browser() -> Iterator[Any]:
 
     with sync_playwright() as p:
         b = p.chromium.launch(executable_path=str(CHROMIUM), args=CHROMIUM_ARGS)
-        yield b
+        rate = _cpu_throttle()
+        yield _ThrottledBrowser(b, rate) if rate else b
         b.close()
+
+
+# A slow machine on demand: SKIDPC_TEST_CPU_THROTTLE=N runs every page of the browser tests
+# N times slower (Chromium's CPU throttling, as DevTools does), to bring out the timing races
+# a slower CI machine meets. Unset (the default), the browser is Playwright's own.
+def _cpu_throttle() -> float:
+    text = os.environ.get("SKIDPC_TEST_CPU_THROTTLE", "").strip()
+    if not text:
+        return 0.0
+    rate = float(text)
+    if rate < 1:
+        raise ValueError(f"SKIDPC_TEST_CPU_THROTTLE={text}: a slow-down factor of 1 or more")
+    return rate if rate > 1 else 0.0
+
+
+class _ThrottledContext:
+    """A browser context whose new pages run under CPU throttling."""
+
+    def __init__(self, context: Any, rate: float) -> None:
+        self._context = context
+        self._rate = rate
+
+    def new_page(self) -> Any:
+        pg = self._context.new_page()
+        cdp = self._context.new_cdp_session(pg)
+        cdp.send("Emulation.setCPUThrottlingRate", {"rate": self._rate})
+        pg._skidpc_cdp = cdp  # kept with the page: the throttling lasts as long as it does
+        return pg
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self._context, name)
+
+
+class _ThrottledBrowser:
+    """The browser, with every context it opens throttled."""
+
+    def __init__(self, browser: Any, rate: float) -> None:
+        self._browser = browser
+        self._rate = rate
+
+    def new_context(self, **kwargs: Any) -> _ThrottledContext:
+        return _ThrottledContext(self._browser.new_context(**kwargs), self._rate)
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self._browser, name)

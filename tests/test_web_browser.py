@@ -141,6 +141,40 @@ def wait_valid(page: Any) -> None:
     page.wait_for_function("() => !document.getElementById('run').disabled", timeout=15_000)
 
 
+# The page's next answer from ``path``, held back: the server has answered, the page gets the
+# answer only at ``window.heldAnswer.release()``; ``window.heldAnswer.answered`` resolves
+# when it is held, ``window.heldAnswer.handled`` once the page has dealt with it (a task
+# after the page read the answer, when the code awaiting it has run). Later requests pass.
+HOLD_NEXT_ANSWER = """path => {
+  const realFetch = window.fetch;
+  const held = {};
+  held.answered = new Promise((r) => (held.onAnswered = r));
+  held.handled = new Promise((r) => (held.onHandled = r));
+  const gate = new Promise((r) => (held.release = r));
+  window.heldAnswer = held;
+  window.fetch = async (url, init) => {
+    if (url !== path) return realFetch(url, init);
+    window.fetch = realFetch;
+    const res = await realFetch(url, init);
+    const read = res.json.bind(res);
+    res.json = async () => {
+      const data = await read();
+      const ch = new MessageChannel();
+      ch.port1.onmessage = () => held.onHandled();
+      ch.port2.postMessage(0);
+      return data;
+    };
+    held.onAnswered();
+    await gate;
+    return res;
+  };
+}"""
+
+
+def hold_next_answer(page: Any, path: str) -> None:
+    page.evaluate(HOLD_NEXT_ANSWER, path)
+
+
 def run(page: Any) -> None:
     wait_valid(page)
     page.click("#run")
@@ -651,7 +685,11 @@ def test_fields_follow_the_vehicle_kind(page: Any) -> None:
     set_value(page, "vehicle.bogie_tracks.contact_length", 75)
     wait_valid(page)
     page.select_option('[id="f-vehicle.kind"]', "clambunk_skidder")
-    page.wait_for_selector('[id="f-vehicle.bogie_tracks.width"]')
+    # the forwarder's bogie tracks are on the page already: wait for the clambunk's answer
+    page.wait_for_function(
+        "document.getElementById('status').textContent.startsWith('Vehicle kind: Clambunk')"
+    )
+    assert field(page, "vehicle.bogie_tracks.width").count() == 1
     page.select_option('[id="f-vehicle.kind"]', "rubber_tired_skidder")
     page.wait_for_function("!document.getElementById('f-vehicle.bogie_tracks.width')")
     wait_valid(page)  # the tracks are kept aside, not sent
@@ -699,6 +737,73 @@ def test_quick_kind_switches_end_in_the_last_choice(page: Any) -> None:
     assert field(page, "vehicle.bogie_tracks.width").count() == 0
     assert field(page, "vehicle.brakes.braked").count() == 1
     assert "Clambunk" not in field(page, "title").input_value()
+    assert page.js_errors == []
+
+
+def test_a_late_check_of_an_earlier_edit_does_not_enable_run(page: Any) -> None:
+    # The check of an edit can be answered after a newer edit: that answer is for a scenario
+    # no longer on the page (the page once took it, enabling Run with a negative weight
+    # until the newer check came back). The newer edit is made and the old answer handed
+    # over in one script, so the old answer always comes before the newer check.
+    hold_next_answer(page, "/api/check")
+    set_value(page, "vehicle.weight", 26000)  # valid
+    page.evaluate("() => window.heldAnswer.answered")
+    seen = page.evaluate(
+        """async () => {
+        const run = document.getElementById('run');
+        const weight = document.getElementById('f-vehicle.weight');
+        weight.value = '-5';
+        weight.dispatchEvent(new Event('input', { bubbles: true }));
+        const enabled = !run.disabled;
+        window.heldAnswer.release();
+        await window.heldAnswer.handled;
+        return { enabled, enabledAfter: !run.disabled,
+                 validity: document.getElementById('validity').textContent };
+      }"""
+    )
+    assert seen == {"enabled": False, "enabledAfter": False, "validity": "Checking…"}
+    page.wait_for_function(
+        "document.getElementById('f-vehicle.weight').getAttribute('aria-invalid') === 'true'"
+    )
+    assert page.locator("#validity").inner_text() == "1 problem — fix it to run."
+    assert page.locator("#run").is_disabled()
+    assert page.js_errors == []
+
+
+def test_a_file_with_problems_is_not_cleared_by_a_late_check(page: Any, tmp_path: Path) -> None:
+    # A file opened with its problems marked while the check of an earlier edit is out: that
+    # check's answer is for the scenario before the file and must not clear the file's marks.
+    path = tmp_path / "crawler.toml"
+    path.write_text(TRACKED_TOML.replace("cone_index = 120", "cone_index = -120"), "utf-8")
+    hold_next_answer(page, "/api/check")
+    set_value(page, "operation.operating_cost", 140)  # valid
+    page.evaluate("() => window.heldAnswer.answered")
+    page.set_input_files("#open-file", str(path))
+    page.wait_for_function("document.getElementById('status').textContent.includes('marked')")
+    page.evaluate("async () => { window.heldAnswer.release(); await window.heldAnswer.handled; }")
+    assert field(page, "segment[2].cone_index").get_attribute("aria-invalid") == "true"
+    assert page.locator("#validity").inner_text() == "1 problem — fix it to run."
+    assert page.locator("#run").is_disabled()
+    set_value(page, "segment[2].cone_index", 120)
+    run(page)
+    assert page.js_errors == []
+
+
+def test_an_edit_during_a_run_marks_its_results_out_of_date(page: Any) -> None:
+    # The run's answer comes after an edit made while it ran: its results are of the
+    # scenario before the edit, and say so.
+    hold_next_answer(page, "/api/report")
+    wait_valid(page)
+    page.click("#run")
+    page.evaluate("() => window.heldAnswer.answered")
+    set_value(page, "operation.operating_cost", 140)
+    page.evaluate("async () => { window.heldAnswer.release(); await window.heldAnswer.handled; }")
+    assert page.locator("#status").inner_text() == "Run complete."
+    assert page.locator("#results").is_visible()
+    assert page.locator("#stale").is_visible()
+    assert "out of date" in page.locator("#bar-results").inner_text()
+    run(page)  # a new run is current
+    assert page.locator("#stale").is_hidden()
     assert page.js_errors == []
 
 
@@ -777,7 +882,11 @@ def test_a_forwarder_dragging_logs_on_an_arch_is_warned(page: Any) -> None:
     page.wait_for_function("document.getElementById('machine').value !== ''")
     page.select_option('[id="f-operation.suspension"]', "dragged")
     page.check('[id="f-operation.arch"]')
-    page.wait_for_selector("#warning-summary:not([hidden])")
+    # the check of both edits (the one of "dragged" alone already warns of the dragging)
+    page.wait_for_function(
+        "document.getElementById('warning-list').textContent.includes('operation.arch = true')"
+    )
+    assert page.locator("#warning-summary").is_visible()
     text = page.locator("#warning-summary").inner_text()
     assert "implausible_combination" in text and "forwarder" in text
     wait_valid(page)  # a warning, not a refusal

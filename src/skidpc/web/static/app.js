@@ -970,7 +970,10 @@ ${GEAR_COLS.map((c) => `<th scope="col">${esc(c.label)} <span class="u">${esc(un
   }
 
   // ------------------------------------------------------------------ validation
+  // An edit drops the checks still out (validateSeq): their answers are for a scenario since
+  // edited, and would show its problems and enable Run before the newer check answers.
   function scheduleValidate() {
+    validateSeq += 1;
     validity = "pending";
     updateButtons();
     clearTimeout(validateTimer);
@@ -1125,7 +1128,8 @@ ${GEAR_COLS.map((c) => `<th scope="col">${esc(c.label)} <span class="u">${esc(un
         return;
       }
       state.lastRun = { scenario: sc, report: r.data };
-      state.stale = false;
+      // edited while it ran: the results are of the scenario before the edit
+      state.stale = JSON.stringify(sc) !== JSON.stringify(state.scenario);
       saveState();
       // With a [max_load] table the run carries the search (skidpc.run): shown at once.
       const found = r.data.result.max_load;
@@ -1784,6 +1788,8 @@ ${GEAR_COLS.map((c) => `<th scope="col">${esc(c.label)} <span class="u">${esc(un
     renderAll();
     hideResults();
     saveState();
+    clearTimeout(validateTimer);
+    validateSeq += 1; // a check still out is of the scenario before the file
     setServerErrors(problems);
     validity = "invalid";
     updateButtons();
