@@ -240,3 +240,40 @@ def test_a_foreign_host_is_refused(server: tuple[str, int]) -> None:
         server[0] + "/api/run", json=EXAMPLE, headers={"Host": "evil.example"}, timeout=10
     )
     assert r.status_code == 421 and "127.0.0.1" in r.json()["detail"]
+
+
+def test_workers_end_with_a_killed_server(tmp_path: Path) -> None:
+    # A server killed outright (SIGKILL: no atexit, no pool shutdown) must not leave its
+    # analysis workers running orphaned; each looks every second whether it still runs.
+    psutil = pytest.importorskip("psutil")
+    pids_file = tmp_path / "pids.json"
+    code = (
+        "import json, sys, time\n"
+        "from skidpc.web.limits import Analyses\n"
+        "pool = Analyses()\n"
+        "pool.start()\n"
+        f"open({str(pids_file)!r}, 'w').write(json.dumps(pool.pids()))\n"
+        "time.sleep(600)\n"
+    )
+    server = subprocess.Popen([sys.executable, "-c", code])
+    try:
+        deadline = time.monotonic() + 60
+        while not pids_file.exists() or not pids_file.read_text():
+            assert time.monotonic() < deadline, "the pool did not start"
+            time.sleep(0.1)
+        workers = json.loads(pids_file.read_text())
+        assert len(workers) == 2
+        assert all(psutil.pid_exists(pid) for pid in workers)
+    finally:
+        server.kill()
+        server.wait(10)
+    deadline = time.monotonic() + 10
+    alive = workers
+    while alive and time.monotonic() < deadline:
+        time.sleep(0.2)
+        alive = [
+            pid
+            for pid in workers
+            if psutil.pid_exists(pid) and psutil.Process(pid).status() != psutil.STATUS_ZOMBIE
+        ]
+    assert alive == [], f"workers still running after their server was killed: {alive}"

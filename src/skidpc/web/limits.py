@@ -20,6 +20,7 @@ import concurrent.futures
 import multiprocessing
 import os
 import threading
+import time
 from collections.abc import Callable, Sequence
 from concurrent.futures.process import BrokenProcessPool
 from typing import Any, TypeVar
@@ -152,9 +153,25 @@ def check_budget(
 
 
 # ---------------------------------------------------------------------------- workers
+#: Seconds between a worker's looks at whether the server that started it still runs.
+PARENT_CHECK_SECONDS = 1.0
+
+
+def _exit_with_parent(parent: int) -> None:
+    """Stop this worker once its server is gone (killed, crashed): a process pool's workers
+    otherwise live on, orphaned, holding their memory."""
+    while os.getppid() == parent:
+        time.sleep(PARENT_CHECK_SECONDS)
+    os._exit(0)
+
+
 def _start_worker(init: Callable[..., None] | None, args: tuple[Any, ...]) -> None:
-    """A worker process's start: one BLAS thread (the workers are the parallelism) and a
-    lower priority than the server's event loop, which then answers at once."""
+    """A worker process's start: one BLAS thread (the workers are the parallelism), a
+    lower priority than the server's event loop, which then answers at once, and an end
+    with the server."""
+    threading.Thread(
+        target=_exit_with_parent, args=(os.getppid(),), daemon=True, name="skidpc-parent"
+    ).start()
     os.nice(WORKER_NICENESS)
     for name in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
         os.environ[name] = "1"
