@@ -1755,6 +1755,12 @@ ${GEAR_COLS.map((c) => `<th scope="col">${esc(c.label)} <span class="u">${esc(un
     const sc = c.data;
     state.machine = (sc.vehicle && sc.vehicle.preset) || "";
     if (sc.vehicle) delete sc.vehicle.preset;
+    adoptOpened(sc);
+    scheduleValidate();
+    status(`Opened ${file.name}.`);
+  }
+  // An opened file's scenario replaces the page's: no run, nothing kept aside, drawn anew.
+  function adoptOpened(sc) {
     state.scenario = sc;
     state.machineEdited = false;
     state.titleEdited = true;
@@ -1766,8 +1772,6 @@ ${GEAR_COLS.map((c) => `<th scope="col">${esc(c.label)} <span class="u">${esc(un
     renderAll();
     hideResults();
     saveState();
-    scheduleValidate();
-    status(`Opened ${file.name}.`);
   }
   function openWithProblems(raw, problems, name) {
     const obj = (o) => (o && typeof o === "object" && !Array.isArray(o) ? o : {});
@@ -1777,17 +1781,7 @@ ${GEAR_COLS.map((c) => `<th scope="col">${esc(c.label)} <span class="u">${esc(un
     if (family(sc.vehicle.kind) === "wheeled") sc.vehicle.tires = obj(sc.vehicle.tires);
     else if (!Array.isArray(sc.vehicle.gears)) sc.vehicle.gears = [{}];
     state.machine = typeof sc.vehicle.preset === "string" ? sc.vehicle.preset : "";
-    state.scenario = sc;
-    state.machineEdited = false;
-    state.titleEdited = true;
-    state.lastRun = null;
-    state.stale = false;
-    state.stash = {};
-    clientErrors.clear();
-    showProblem(null);
-    renderAll();
-    hideResults();
-    saveState();
+    adoptOpened(sc);
     clearTimeout(validateTimer);
     validateSeq += 1; // a check still out is of the scenario before the file
     setServerErrors(problems);
@@ -1930,7 +1924,30 @@ ${GEAR_COLS.map((c) => `<th scope="col">${esc(c.label)} <span class="u">${esc(un
     renderBar();
   }
   // The page's panels (terrain.js, uncertainty.js): read the scenario, its units, replace the profile.
-  window.skidpc = { scenario: () => (state.scenario ? clone(state.scenario) : null), units: () => units(), setSegments: (segs) => { state.scenario.segment = clone(segs); profileChanged(); } };
+  // A panel's problem box (static/terrain.js, static/uncertainty.js): the problem
+  // document's title and its errors (else its detail); null hides the box.
+  function problemBox(box, data) {
+    if (!data) {
+      box.hidden = true;
+      box.innerHTML = "";
+      return;
+    }
+    const errors = Array.isArray(data.errors) ? data.errors.filter((e) => typeof e === "string") : [];
+    const lines = errors.length ? errors : [typeof data.detail === "string" ? data.detail : ""];
+    box.innerHTML = `<p><strong>${esc(typeof data.title === "string" ? data.title : "Error")}</strong></p><ul>${lines
+      .map((l) => `<li>${esc(l)}</li>`)
+      .join("")}</ul>`;
+    box.hidden = false;
+  }
+  window.skidpc = {
+    scenario: () => (state.scenario ? clone(state.scenario) : null),
+    units: () => units(),
+    setSegments: (segs) => {
+      state.scenario.segment = clone(segs);
+      profileChanged();
+    },
+    problemBox,
+  };
   if (document.readyState === "loading") document.addEventListener("DOMContentLoaded", init);
   else init();
 })();

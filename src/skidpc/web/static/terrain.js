@@ -6,26 +6,12 @@
 
 (() => {
   const $ = (id) => document.getElementById(id);
-  const esc = (s) =>
-    String(s).replace(/[&<>"']/g, (c) => ({ "&": "&amp;", "<": "&lt;", ">": "&gt;", '"': "&quot;", "'": "&#39;" })[c]);
   const FILES = ["gpx", "line", "dem", "cone_index_raster"];
   const NUMBERS = ["min_length", "cone_index", "slash", "max_rut_depth"];
   const CHOICES = ["soil", "traffic", "elevation_unit"];
 
-  function showProblem(data) {
-    const box = $("terrain-problem");
-    if (!data) {
-      box.hidden = true;
-      box.innerHTML = "";
-      return;
-    }
-    const errors = Array.isArray(data.errors) ? data.errors.filter((e) => typeof e === "string") : [];
-    const lines = errors.length ? errors : [typeof data.detail === "string" ? data.detail : ""];
-    box.innerHTML = `<p><strong>${esc(typeof data.title === "string" ? data.title : "Error")}</strong></p><ul>${lines
-      .map((l) => `<li>${esc(l)}</li>`)
-      .join("")}</ul>`;
-    box.hidden = false;
-  }
+  // the page's problem box (app.js)
+  const showProblem = (data) => window.skidpc.problemBox($("terrain-problem"), data);
   function form() {
     const units = window.skidpc && window.skidpc.units ? window.skidpc.units() : "us";
     const body = new FormData();

@@ -48,20 +48,8 @@
     }
     return { ok: res.ok, status: res.status, data };
   }
-  function showProblem(data) {
-    const box = $("unc-problem");
-    if (!data) {
-      box.hidden = true;
-      box.innerHTML = "";
-      return;
-    }
-    const errors = Array.isArray(data.errors) ? data.errors.filter((e) => typeof e === "string") : [];
-    const lines = errors.length ? errors : [typeof data.detail === "string" ? data.detail : ""];
-    box.innerHTML = `<p><strong>${esc(typeof data.title === "string" ? data.title : "Error")}</strong></p><ul>${lines
-      .map((l) => `<li>${esc(l)}</li>`)
-      .join("")}</ul>`;
-    box.hidden = false;
-  }
+  // the page's problem box (app.js)
+  const showProblem = (data) => window.skidpc.problemBox($("unc-problem"), data);
 
   // ------------------------------------------------------------------ the distributions
   // Every numeric field of the scenario as a path (segment[2].cone_index, and
