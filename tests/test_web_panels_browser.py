@@ -133,3 +133,16 @@ def test_upload_a_gpx_fills_the_profile_and_draws_it(page: Any, tmp_path: Path) 
     # the scenario with its new profile is valid and runs
     page.wait_for_selector("#run:not([disabled])", timeout=15_000)
     assert page.noise == []
+
+
+def test_a_track_of_one_point_is_refused_in_the_panel(page: Any, tmp_path: Path) -> None:
+    # the server's problem document shown in the panel's own box (app.js's problemBox)
+    gpx = write_gpx(tmp_path / "one.gpx", [(-123.0, 45.0, 100.0)])
+    page.set_input_files("#terrain-gpx", str(gpx))
+    page.click("#terrain-read")
+    page.wait_for_selector("#terrain-problem:not([hidden])", timeout=30_000)
+    text = page.inner_text("#terrain-problem")
+    assert "one.gpx: has 1 point; a trail needs at least two" in text, text
+    assert page.locator("#profile-body tr.seg-row").count() == 3  # the example's, unchanged
+    page.click("#terrain-read")  # read again: the box is hidden while it asks
+    page.wait_for_selector("#terrain-problem:not([hidden])", timeout=30_000)
