@@ -307,6 +307,24 @@ def test_xlsx_single_trail(tmp_path: Path) -> None:
     assert inputs[("segment[2]", "cone_index")] == (100.0, "psi")
 
 
+def test_xlsx_inputs_carry_the_model_and_max_load_tables(tmp_path: Path) -> None:
+    # the workbook records the choices that made its numbers: [model] and [max_load]
+    ext = CASES / "ext"
+    out = tmp_path / "book.xlsx"
+    files = ["traction_brixius_immobile_forwarder_us.toml", "maxload_rear_brakes_skidder_si.toml"]
+    invoke("run", *(str(ext / f) for f in files), "-o", str(out))
+    wb = openpyxl.load_workbook(out)
+    brixius, maxload = (
+        {(r[0], r[1]): (r[2], r[3]) for r in wb[name].iter_rows(min_row=5, values_only=True)}
+        for name in ("T1 Inputs", "T2 Inputs")
+    )
+    assert brixius[("model", "traction")] == ("brixius", None)  # no unit
+    assert brixius[("model", "log")] == ("whole_tree", None)
+    assert not any(section == "max_load" for section, _ in brixius)
+    assert maxload[("max_load", "max_slip")] == (0.55, None)
+    assert ("model", "traction") not in maxload  # no [model] table: the defaults, not listed
+
+
 def test_xlsx_many_trails_summary(tmp_path: Path) -> None:
     out = tmp_path / "unit.xlsx"
     files = [

@@ -219,6 +219,9 @@ def _inputs_sheet(ws: Worksheet, trail: Trail) -> None:
     data = sc.model_dump()
     rows("vehicle", data["vehicle"])
     rows("operation", data["operation"])
+    for section in ("model", "max_load"):  # the Part C choices, when the file has them
+        if data.get(section):
+            rows(section, data[section])
     for i, seg in enumerate(data["segment"], start=1):
         for key, value in seg.items():
             if value is not None:
