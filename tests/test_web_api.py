@@ -16,7 +16,6 @@ import skidpc
 from skidpc.analysis import run, rut_curves
 from skidpc.catalogue import catalogue_json, load_catalogue, resolver
 from skidpc.cli import app as cli
-from skidpc.compare import compare, with_machine
 from skidpc.report import grid_rows, summary_rows
 from skidpc.scenario import FIELD_QUANTITIES, validate_scenario
 from skidpc.units import UNIT_LABELS
@@ -236,9 +235,17 @@ def test_compare(client: TestClient, scenario: dict[str, Any]) -> None:
     ][:2]
     r = client.post("/api/compare", json={"scenario": scenario, "presets": names})
     assert r.status_code == 200 and r.json()["machines"] == names
-    resolve = resolver()
-    expected = compare([(n, with_machine(scenario, n, resolve, "scenario")) for n in names])
-    assert r.json() == expected.to_dict()
+    # each machine at its own catalogue cost and payload, as /api/compare/machines with
+    # no overrides gives (it adds the shown texts)
+    fair = client.post(
+        "/api/compare/machines",
+        json={"scenario": scenario, "machines": [{"preset": n} for n in names]},
+    ).json()
+    assert r.json()["settings"] == fair["settings"]
+    assert [row["values"] for row in r.json()["rows"]] == [row["values"] for row in fair["rows"]]
+    costs = [s["operating_cost"] for s in r.json()["settings"]]
+    assert costs != [scenario["operation"]["operating_cost"]] * 2
+    assert all(s["origin"]["operating_cost"] == "catalogue estimate" for s in r.json()["settings"])
     assert r.json()["rows"][0]["quantity"] == "Mean speed loaded" and len(r.json()["results"]) == 2
     bad = client.post("/api/compare", json={"scenario": scenario, "presets": ["x", "y"]})
     assert bad.status_code == 422 and "no catalogue machine named 'x'" in bad.json()["detail"]

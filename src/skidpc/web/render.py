@@ -23,7 +23,7 @@ import tomli_w
 from ..analysis import rut_curves
 from ..api import load, run
 from ..catalogue import load_catalogue
-from ..compare import compare, with_machine
+from ..compare import compare, machine_operation, with_machine
 from ..export import Trail, rut_curve_data, write_workbook
 from ..report import grid_rows, summary_rows
 from ..results import BrakedWheeledDirection, RunResult
@@ -149,14 +149,19 @@ def with_max_load(raw: dict[str, Any]) -> dict[str, Any]:
 
 
 # ---------------------------------------------------------------------------- answers
-#: The worker's catalogue: machine name -> its ``[vehicle]`` table (:func:`init_worker`).
+#: The worker's catalogue: machine name -> its ``[vehicle]`` table, and its hourly cost
+#: and payload (``[catalogue.operation]``, US units) (:func:`init_worker`).
 _PRESETS: dict[str, dict[str, Any]] = {}
+_OPERATIONS: dict[str, dict[str, float]] = {}
 
 
 def init_worker(catalog: list[Path] | None) -> None:
     """A worker process's start: read the catalogue (built-in and ``catalog`` folders)."""
+    machines = load_catalogue(catalog)
     _PRESETS.clear()
-    _PRESETS.update({name: dict(m.vehicle) for name, m in load_catalogue(catalog).items()})
+    _PRESETS.update({name: dict(m.vehicle) for name, m in machines.items()})
+    _OPERATIONS.clear()
+    _OPERATIONS.update({name: dict(m.operation) for name, m in machines.items()})
 
 
 def _preset(name: str) -> dict[str, Any] | None:
@@ -218,13 +223,19 @@ def _compare(raw: Any, presets: list[str], units: Units) -> bytes:
     unknown = [p for p in presets if p not in _PRESETS]
     if unknown:
         raise ScenarioProblemError([f"presets: no catalogue machine named {p!r}" for p in unknown])
-    scenario_of(raw)  # the trail itself must be valid
+    sc = scenario_of(raw)  # the trail itself must be valid
+    # each machine at its own hourly cost and payload, as `skidpc compare` and
+    # /api/compare/machines without overrides (not all at the scenario's)
+    picked = [machine_operation(_OPERATIONS.get(p, {}), sc.units) for p in presets]
     try:
-        scenarios = [(p, with_machine(raw, p, _preset, "scenario")) for p in presets]
+        scenarios = [
+            (p, with_machine(raw, p, _preset, "scenario", op))
+            for p, (op, _) in zip(presets, picked, strict=True)
+        ]
     except ScenarioError as exc:
         raise ScenarioProblemError(capped(exc.problems)) from None
     check_budget([sc for _, sc in scenarios])
-    return to_json(compare(scenarios, units).to_dict())
+    return to_json(compare(scenarios, units, [origin for _, origin in picked]).to_dict())
 
 
 def _xlsx(raw: Any, units: Units) -> bytes:
