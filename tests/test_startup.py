@@ -137,6 +137,21 @@ def test_the_console_script_keeps_help_and_suggestions(args: list[str], expected
     assert expected in done.stdout + done.stderr
 
 
+def test_exit_handlers_still_run_after_the_console_script() -> None:
+    # main() freezes the garbage collector's objects before the interpreter exits (its last
+    # collection took about 50 ms); exit handlers and output flushing must still happen
+    done = python(
+        "import atexit, gc, sys\n"
+        "from skidpc.cli import main\n"
+        "atexit.register(lambda: print('handler ran', gc.get_freeze_count() > 0))\n"
+        f"main(['validate', {str(EXAMPLES / 'cable_skidder.toml')!r}])\n"
+    )
+    assert done.returncode == 0, done.stderr
+    lines = done.stdout.splitlines()
+    assert lines[0].endswith("valid rubber_tired_skidder scenario, 3 segments, US units")
+    assert lines[-1] == "handler ran True"
+
+
 def test_si_scenario_loads_pint_but_not_the_rest() -> None:
     loaded = loaded_after(["run", str(EXAMPLES / "cable_skidder_si.toml")])
     assert "pint" in loaded  # conversions are pint's, built on first use

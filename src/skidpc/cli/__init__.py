@@ -14,6 +14,7 @@ rut), :mod:`.compare` (compare, unit), :mod:`.serve`, :mod:`.vehicles` (vehicles
 
 from __future__ import annotations
 
+import gc
 import os
 import sys
 from collections.abc import Callable, Sequence
@@ -104,4 +105,10 @@ def main(argv: Sequence[str] | None = None) -> None:
     os.environ.setdefault("PYDANTIC_DISABLE_PLUGINS", "__all__")
     first = args[0] if args else ""
     known = first in COMMANDS or first in GROUPS
-    build_app([first] if known else None)(args, prog_name="skidpc")
+    try:
+        build_app([first] if known else None)(args, prog_name="skidpc")
+    finally:
+        # The interpreter's last garbage collection at exit walks every object the command
+        # made (about 50 ms after a run): frozen, they are left to the process's end.
+        # Exit handlers, flushing and closing still run.
+        gc.freeze()
