@@ -165,12 +165,13 @@ def _exit_with_parent(parent: int) -> None:
     os._exit(0)
 
 
-def _start_worker(init: Callable[..., None] | None, args: tuple[Any, ...]) -> None:
+def _start_worker(server: int, init: Callable[..., None] | None, args: tuple[Any, ...]) -> None:
     """A worker process's start: one BLAS thread (the workers are the parallelism), a
     lower priority than the server's event loop, which then answers at once, and an end
-    with the server."""
+    with the ``server`` process (its id given by the server: a worker that starts after
+    its server died sees another parent and ends at once)."""
     threading.Thread(
-        target=_exit_with_parent, args=(os.getppid(),), daemon=True, name="skidpc-parent"
+        target=_exit_with_parent, args=(server,), daemon=True, name="skidpc-parent"
     ).start()
     os.nice(WORKER_NICENESS)
     for name in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
@@ -212,7 +213,7 @@ class Analyses:
                     self.workers,
                     mp_context=multiprocessing.get_context("spawn"),
                     initializer=_start_worker,
-                    initargs=(self.init, self.initargs),
+                    initargs=(os.getpid(), self.init, self.initargs),
                 )
             return self._pool
 
