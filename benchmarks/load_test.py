@@ -159,11 +159,8 @@ def cpu_seconds(pid: int) -> float:
     """User + system CPU time of a process and its running children, the analysis
     workers [s] (Linux ``/proc``; NaN elsewhere)."""
     try:
-        pids = [pid]
-        for task in Path(f"/proc/{pid}/task").iterdir():
-            pids += [int(c) for c in (task / "children").read_text().split()]
         total = 0
-        for p in pids:
+        for p in _proc_family(pid):
             fields = Path(f"/proc/{p}/stat").read_text().rsplit(")", 1)[1].split()
             total += int(fields[11]) + int(fields[12])
         return total / os.sysconf("SC_CLK_TCK")
@@ -190,13 +187,18 @@ def rss_bytes(pid: int) -> int:
     return total
 
 
+def _proc_family(pid: int) -> list[int]:
+    """The process and its running children, from Linux ``/proc`` (raises OSError elsewhere)."""
+    pids = [pid]
+    for task in Path(f"/proc/{pid}/task").iterdir():
+        pids += [int(c) for c in (task / "children").read_text().split()]
+    return pids
+
+
 def _proc_rss(pid: int) -> int:
     try:
-        pids = [pid]
-        for task in Path(f"/proc/{pid}/task").iterdir():
-            pids += [int(c) for c in (task / "children").read_text().split()]
         total = 0
-        for p in pids:
+        for p in _proc_family(pid):
             for line in Path(f"/proc/{p}/status").read_text().splitlines():
                 if line.startswith("VmRSS:"):
                     total += int(line.split()[1]) * 1024

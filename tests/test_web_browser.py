@@ -553,7 +553,9 @@ def test_compare_machines(page: Any, api: httpx.Client) -> None:
     assert "(best)" in marked.first.inner_text()
 
 
-def test_phone_width_scrolls_the_grid_not_the_page(browser: Any, base_url: str) -> None:
+@pytest.fixture
+def phone(browser: Any, base_url: str) -> Iterator[Any]:
+    """The page, loaded on a phone-sized screen (390 x 844, mobile)."""
     context = browser.new_context(
         viewport={"width": 390, "height": 844}, is_mobile=True, bypass_csp=True
     )
@@ -561,13 +563,18 @@ def test_phone_width_scrolls_the_grid_not_the_page(browser: Any, base_url: str) 
     try:
         pg.goto(base_url + "/")
         pg.wait_for_selector("body[data-ready='true']")
-        run(pg)
-        assert pg.evaluate("document.documentElement.scrollWidth") <= 390
-        # the grid scrolls inside its own box when it is wider than the phone
-        scroller = pg.locator(".scroll", has=pg.locator("#grid"))
-        assert scroller.evaluate("el => el.clientWidth <= 390")
+        yield pg
     finally:
         context.close()
+
+
+def test_phone_width_scrolls_the_grid_not_the_page(phone: Any) -> None:
+    pg = phone
+    run(pg)
+    assert pg.evaluate("document.documentElement.scrollWidth") <= 390
+    # the grid scrolls inside its own box when it is wider than the phone
+    scroller = pg.locator(".scroll", has=pg.locator("#grid"))
+    assert scroller.evaluate("el => el.clientWidth <= 390")
 
 
 def test_keyboard_only(page: Any) -> None:
@@ -1055,24 +1062,16 @@ def test_compare_five_machines_fits_a_laptop_screen(browser: Any, base_url: str)
         context.close()
 
 
-def test_phone_width_keeps_a_segment_note_in_view(browser: Any, base_url: str) -> None:
-    context = browser.new_context(
-        viewport={"width": 390, "height": 844}, is_mobile=True, bypass_csp=True
-    )
-    pg = context.new_page()
-    try:
-        pg.goto(base_url + "/")
-        pg.wait_for_selector("body[data-ready='true']")
-        pg.locator('[id="f-segment[3].slope"]').fill("95")
-        run(pg)
-        note = pg.locator('[id="d-segment[3]"]')
-        assert note.inner_text().strip()
-        box = note.bounding_box()
-        assert box is not None and box["x"] >= 0 and box["x"] + box["width"] <= 390
-        assert note.evaluate("el => el.scrollWidth <= el.clientWidth + 1")
-        assert pg.evaluate("document.documentElement.scrollWidth") <= 390
-    finally:
-        context.close()
+def test_phone_width_keeps_a_segment_note_in_view(phone: Any) -> None:
+    pg = phone
+    pg.locator('[id="f-segment[3].slope"]').fill("95")
+    run(pg)
+    note = pg.locator('[id="d-segment[3]"]')
+    assert note.inner_text().strip()
+    box = note.bounding_box()
+    assert box is not None and box["x"] >= 0 and box["x"] + box["width"] <= 390
+    assert note.evaluate("el => el.scrollWidth <= el.clientWidth + 1")
+    assert pg.evaluate("document.documentElement.scrollWidth") <= 390
 
 
 def test_slip_at_the_model_floor_is_noted(page: Any) -> None:

@@ -104,27 +104,15 @@ def _free_port() -> int:
 
 
 def _rss(pid: int) -> int:
-    """Resident bytes of a process and its children (psutil, else Linux /proc)."""
-    try:
-        import psutil
+    """Resident bytes of a process and its children (psutil, a test dependency)."""
+    import psutil
 
-        proc = psutil.Process(pid)
-        procs = [proc, *proc.children(recursive=True)]
-        total = 0
-        for p in procs:
-            with contextlib.suppress(psutil.Error):
-                total += p.memory_info().rss
-        return total
-    except ImportError:
-        pids = [pid]
-        for task in Path(f"/proc/{pid}/task").iterdir():
-            pids += [int(c) for c in (task / "children").read_text().split()]
-        total = 0
-        for p in pids:
-            for line in Path(f"/proc/{p}/status").read_text().splitlines():
-                if line.startswith("VmRSS:"):
-                    total += int(line.split()[1]) * 1024
-        return total
+    proc = psutil.Process(pid)
+    total = 0
+    for p in [proc, *proc.children(recursive=True)]:
+        with contextlib.suppress(psutil.Error):
+            total += p.memory_info().rss
+    return total
 
 
 @pytest.fixture(scope="module")

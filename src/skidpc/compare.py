@@ -10,6 +10,7 @@ ranked as the number 500 (it beats every limit that is reached; two of them tie)
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any, Literal
 
@@ -153,6 +154,23 @@ def machine_operation(
         out["turn_weight"] = round(input_from_us(defaults["turn_weight"], "weight", system), 1)
         origin["turn_weight"] = "catalogue estimate"
     return out, origin
+
+
+def machines_on_trail(
+    raw: dict[str, Any],
+    units: str,
+    machines: Sequence[tuple[str, dict[str, float], float | None, float | None]],
+    resolver: Any,
+) -> tuple[list[tuple[str, Scenario]], list[dict[str, str]]]:
+    """For each (name, catalogue ``[catalogue.operation]``, cost, turn weight): the trail
+    ``raw`` with that machine at that cost and turn weight (:func:`machine_operation`),
+    and where they came from. Raises :class:`ScenarioError` on the first invalid one."""
+    picked, origins = [], []
+    for name, defaults, cost, turn_weight in machines:
+        op, origin = machine_operation(defaults, units, cost, turn_weight)
+        picked.append((name, with_machine(raw, name, resolver, "scenario", op)))
+        origins.append(origin)
+    return picked, origins
 
 
 def _settings(sc: Scenario, origin: dict[str, str]) -> MachineSettings:

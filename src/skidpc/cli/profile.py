@@ -31,9 +31,6 @@ class ElevationUnit(StrEnum):
     ft = "ft"
 
 
-refuse = fail_invalid  # one line, not wrapped however long the paths in it
-
-
 def _read_into(into: Path, units: Units | None) -> tuple[dict[str, Any], str]:
     """The scenario to put the segments into, as plain data, and the units to use."""
     from ..scenario import ScenarioError
@@ -44,10 +41,10 @@ def _read_into(into: Path, units: Units | None) -> tuple[dict[str, Any], str]:
     except ScenarioError as exc:
         raise fail_invalid(exc.report()) from None
     if not isinstance(raw, dict):
-        raise refuse(f"{into}: not a scenario (a TOML table or JSON object)")
+        raise fail_invalid(f"{into}: not a scenario (a TOML table or JSON object)")
     system = str(raw.get("units", "us"))
     if units is not None and units.value != system:
-        raise refuse(
+        raise fail_invalid(
             f"--units {units.value}: {into} is in {system} units; the segments take the "
             "scenario's units (leave out --units)"
         )
@@ -190,7 +187,7 @@ def profile_command(
             max_rut_depth=max_rut_depth,
         )
     except TerrainError as exc:
-        raise refuse(str(exc)) from None
+        raise fail_invalid(str(exc)) from None
     header = _header(profile.source, reverse, tables, system)
     if raw is not None and into is not None:
         _write(_merged(raw, tables, into, catalog), header, output)

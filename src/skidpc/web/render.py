@@ -23,7 +23,7 @@ import tomli_w
 from ..analysis import rut_curves
 from ..api import load, run
 from ..catalogue import load_catalogue
-from ..compare import compare, machine_operation, with_machine
+from ..compare import compare, machines_on_trail
 from ..export import Trail, rut_curve_data, write_workbook
 from ..report import grid_rows, summary_rows
 from ..results import BrakedWheeledDirection, RunResult
@@ -226,16 +226,13 @@ def _compare(raw: Any, presets: list[str], units: Units) -> bytes:
     sc = scenario_of(raw)  # the trail itself must be valid
     # each machine at its own hourly cost and payload, as `skidpc compare` and
     # /api/compare/machines without overrides (not all at the scenario's)
-    picked = [machine_operation(_OPERATIONS.get(p, {}), sc.units) for p in presets]
+    machines = [(p, _OPERATIONS.get(p, {}), None, None) for p in presets]
     try:
-        scenarios = [
-            (p, with_machine(raw, p, _preset, "scenario", op))
-            for p, (op, _) in zip(presets, picked, strict=True)
-        ]
+        scenarios, origins = machines_on_trail(raw, sc.units, machines, _preset)
     except ScenarioError as exc:
         raise ScenarioProblemError(capped(exc.problems)) from None
     check_budget([sc for _, sc in scenarios])
-    return to_json(compare(scenarios, units, [origin for _, origin in picked]).to_dict())
+    return to_json(compare(scenarios, units, origins).to_dict())
 
 
 def _xlsx(raw: Any, units: Units) -> bytes:

@@ -35,7 +35,7 @@ from starlette.exceptions import HTTPException as StarletteHTTPException
 from .. import __version__
 from ..api import load
 from ..catalogue import Machine
-from ..compare import compare, machine_operation, with_machine
+from ..compare import compare, machine_operation, machines_on_trail
 from ..models.rut import MAX_ROUND_TRIPS
 from ..plausibility import plausibility_warnings
 from ..report import SLIP_FLOOR
@@ -201,13 +201,11 @@ def _register_compare(app: FastAPI, machines: dict[str, Machine], preset: Preset
         raw = body.scenario
         try:
             sc = load(raw, preset)  # the trail itself must be valid
-            picked, origins = [], []
-            for c in body.machines:
-                op, origin = machine_operation(
-                    machines[c.preset].operation, sc.units, c.operating_cost, c.turn_weight
-                )
-                picked.append((c.preset, with_machine(raw, c.preset, preset, "scenario", op)))
-                origins.append(origin)
+            chosen = [
+                (c.preset, machines[c.preset].operation, c.operating_cost, c.turn_weight)
+                for c in body.machines
+            ]
+            picked, origins = machines_on_trail(raw, sc.units, chosen, preset)
         except ScenarioError as exc:
             raise ScenarioProblemError(exc.problems) from None
         check_budget([scenario for _, scenario in picked])  # 413 over the request budget
