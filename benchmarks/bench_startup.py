@@ -6,6 +6,10 @@ within 0.1 s of a Python that only imports numpy and pydantic, ``skidpc run`` wi
 warm-up run each; the table shows the median wall time of ``--runs`` runs (default 10).
 The package is byte-compiled first (see :func:`precompile`).
 
+Two "floor" rows show what the libraries alone cost: the least a ``validate`` (a typer
+command validating a pydantic model) and a ``run`` (... printing a rich table) can
+take; the last column is skidpc's own share above them.
+
     python benchmarks/bench_startup.py [--runs 10]
 
 Uses the installed ``skidpc`` console script (the one beside this interpreter, else the
@@ -26,6 +30,38 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLE = "examples/cable_skidder.toml"
+
+#: The least a ``validate`` built on typer and pydantic can cost: a one-command typer
+#: app that reads a TOML file into a one-field pydantic model and echoes a line. The
+#: libraries' first use (pydantic's schema machinery and plugin loader, which imports
+#: importlib.metadata; typer, which coerces its parameters with pydantic) is all it does,
+#: with the console script's two economies (no plugin discovery, no collection at exit).
+FLOOR_VALIDATE = """
+import gc, os
+os.environ["PYDANTIC_DISABLE_PLUGINS"] = "__all__"
+import tomllib, numpy, typer
+from pydantic import BaseModel
+class Scenario(BaseModel):
+    units: str = "us"
+app = typer.Typer(add_completion=False)
+@app.command()
+def validate(files: list[str]) -> None:
+    for f in files:
+        with open(f, "rb") as fh:
+            sc = Scenario.model_validate({"units": tomllib.load(fh).get("units", "us")})
+        typer.echo(f"{f}: valid, {sc.units}")
+try:
+    app()
+finally:
+    gc.freeze()
+"""
+#: ... and for ``run``: the same, printing a rich table of one row.
+FLOOR_RUN = FLOOR_VALIDATE.replace(
+    'typer.echo(f"{f}: valid, {sc.units}")',
+    "from rich.console import Console\n        from rich.table import Table\n"
+    "        t = Table('file', 'units')\n        t.add_row(f, sc.units)\n"
+    "        Console().print(t)",
+)
 
 
 def skidpc_command() -> list[str]:
@@ -87,9 +123,18 @@ def main() -> int:
             [sys.executable, "-c", "import numpy, pydantic.main"],
             None,
         ),
+        "floor of validate (typer + one pydantic model)": (
+            [sys.executable, "-c", FLOOR_VALIDATE, EXAMPLE],
+            None,
+        ),
+        "floor of run (... + a rich table)": ([sys.executable, "-c", FLOOR_RUN, EXAMPLE], None),
         "skidpc --version": ([*skidpc, "--version"], 0.1),
         f"skidpc validate {EXAMPLE}": ([*skidpc, "validate", EXAMPLE], 0.1),
         f"skidpc run {EXAMPLE}": ([*skidpc, "run", EXAMPLE], 0.2),
+    }
+    floors = {
+        f"skidpc validate {EXAMPLE}": "floor of validate (typer + one pydantic model)",
+        f"skidpc run {EXAMPLE}": "floor of run (... + a rich table)",
     }
     compiled = precompile()
     load_before = load_average()
@@ -105,7 +150,10 @@ def main() -> int:
     print(f"skidpc start-up: median of {args.runs} runs each ({' '.join(skidpc)})")
     print(f"load average {load_before} before, {load_average()} after; {compiled}")
     width = max(len(name) for name in commands)
-    print(f"{'command':<{width}}  {'median s':>8}  {'- base s':>8}  {'target':>7}  result")
+    print(
+        f"{'command':<{width}}  {'median s':>8}  {'- base s':>8}  {'target':>7}  result"
+        f"  {'- floor s':>9}"
+    )
     failed = False
     for name, (_, target) in commands.items():
         median = medians[name]
@@ -117,9 +165,10 @@ def main() -> int:
             continue
         ok = median - base <= target
         failed |= not ok
+        floor = f"{median - medians[floors[name]]:+9.3f}" if name in floors else ""
         print(
             f"{name:<{width}}  {median:8.3f}  {median - base:+8.3f}  "
-            f"{'≤ ' + format(target, '.1f'):>7}  {'pass' if ok else 'FAIL'}"
+            f"{'≤ ' + format(target, '.1f'):>7}  {'pass' if ok else 'FAIL':<6}  {floor}"
         )
     print("all targets met" if not failed else "some targets missed")
     return 1 if failed else 0

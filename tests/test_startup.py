@@ -122,6 +122,28 @@ def test_the_console_script_builds_only_the_command_asked_for() -> None:
     assert done.stdout.splitlines() == ["['validate']", "13 1"]
 
 
+def test_the_console_script_imports_only_the_module_of_its_command() -> None:
+    code = (
+        "import sys\n"
+        "from skidpc.cli import main\n"
+        "try:\n"
+        f"    main(['validate', {str(EXAMPLES / 'cable_skidder.toml')!r}])\n"
+        "except SystemExit:\n"
+        "    pass\n"
+        "print(sorted(m for m in sys.modules if m.startswith('skidpc.cli.')))\n"
+        "print(sorted(m for m in ('skidpc.scenario.paths', 'skidpc.scenario.variants', "
+        "'skidpc.results') if m in sys.modules))\n"
+    )
+    done = python(code)
+    assert done.returncode == 0, done.stderr
+    # validate lives in cli/run.py (with its file checks); the other command modules are not imported, nor are
+    # the field paths, the variant checks and the result models a valid file needs not
+    assert done.stdout.splitlines()[-2:] == [
+        "['skidpc.cli.common', 'skidpc.cli.files', 'skidpc.cli.run']",
+        "[]",
+    ]
+
+
 @pytest.mark.parametrize(
     ("args", "expected"),
     [

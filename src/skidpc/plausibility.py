@@ -22,11 +22,15 @@ from __future__ import annotations
 
 from collections.abc import Iterator
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-from .results import Diagnostic, RunResult
 from .scenario import Scenario, scenario_in_units
 from .units import UNIT_LABELS, UnitSystem
+
+if TYPE_CHECKING:  # pragma: no cover
+    # Imported where a warning is made: ``skidpc validate`` of a plausible file does
+    # not need the result models.
+    from .results import Diagnostic, RunResult
 
 __all__ = ["PLAUSIBLE", "Range", "check", "plausibility_warnings", "with_plausibility"]
 
@@ -168,6 +172,8 @@ def value_warnings(data: dict[str, Any], system: UnitSystem) -> list[Diagnostic]
                     f"; did you mean units = {other!r}? ({_num(value)} {o_unit} is plausible)"
                 )
                 suggestion = f'if the numbers are in {other.upper()} units, set units = "{other}"'
+        from .results import Diagnostic
+
         out.append(
             Diagnostic(
                 severity="warning",
@@ -224,6 +230,10 @@ def combination_warnings(sc: Scenario) -> list[Diagnostic]:
                 "check the turn weight and the machine weight, and their units",
             )
         )
+    if not found:
+        return []
+    from .results import Diagnostic
+
     return [
         Diagnostic(
             severity="warning",

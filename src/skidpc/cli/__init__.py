@@ -3,11 +3,12 @@
 Exit statuses: 0 every run succeeded; 1 a run reports an error diagnostic (the model
 could not go on); 2 invalid input (nothing computed).
 
-Every command starts at once: this package imports only typer and the modules of its
-commands, and those import the scenario schema, the models, rich, openpyxl, matplotlib,
-pint or the web app inside the command that needs them (``tests/test_startup.py``).
-The console script, :func:`main`, builds only the command it is asked for (typer reads
-every registered command's signature before it runs one); ``app`` has them all.
+Every command starts at once: this package imports only typer; a command's module is
+imported when the command is built, and it imports the scenario schema, the models,
+rich, openpyxl, matplotlib, pint or the web app inside the command that needs them
+(``tests/test_startup.py``). The console script, :func:`main`, builds only the command
+it is asked for (typer reads every registered command's signature before it runs one);
+``app`` has them all, built on first use.
 Modules: :mod:`.common` (console, exits, options), :mod:`.run` (run, validate, schema,
 rut), :mod:`.compare` (compare, unit), :mod:`.serve`, :mod:`.vehicles` (vehicles, new).
 """
@@ -17,40 +18,41 @@ from __future__ import annotations
 import gc
 import os
 import sys
-from collections.abc import Callable, Sequence
-from typing import Annotated, Any
+from collections.abc import Sequence
+from importlib import import_module
+from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 
-from .batch import batch_command
 from .common import EXIT_INVALID, EXIT_MODEL_ERROR, EXIT_OK
-from .compare import compare_command, unit_command
-from .maxload import maxload_command
-from .profile import profile_command
-from .run import run_command, rut_command, schema_command, validate_command
-from .serve import serve_command
-from .uncertainty import mc_command, sensitivity_command
-from .vehicles import new_command, vehicles_app
 
 __all__ = ["EXIT_INVALID", "EXIT_MODEL_ERROR", "EXIT_OK", "app", "main"]
 
-#: The commands in the order ``skidpc --help`` lists them.
-COMMANDS: dict[str, Callable[..., Any]] = {
-    "run": run_command,
-    "validate": validate_command,
-    "schema": schema_command,
-    "rut": rut_command,
-    "maxload": maxload_command,
-    "batch": batch_command,
-    "profile": profile_command,
-    "compare": compare_command,
-    "unit": unit_command,
-    "serve": serve_command,
-    "mc": mc_command,
-    "sensitivity": sensitivity_command,
-    "new": new_command,
+#: The commands in the order ``skidpc --help`` lists them: name → (module, function).
+#: A command's module is imported only when the command is built.
+COMMANDS: dict[str, tuple[str, str]] = {
+    "run": ("run", "run_command"),
+    "validate": ("run", "validate_command"),
+    "schema": ("run", "schema_command"),
+    "rut": ("run", "rut_command"),
+    "maxload": ("maxload", "maxload_command"),
+    "batch": ("batch", "batch_command"),
+    "profile": ("profile", "profile_command"),
+    "compare": ("compare", "compare_command"),
+    "unit": ("compare", "unit_command"),
+    "serve": ("serve", "serve_command"),
+    "mc": ("uncertainty", "mc_command"),
+    "sensitivity": ("uncertainty", "sensitivity_command"),
+    "new": ("vehicles", "new_command"),
 }
-GROUPS = {"vehicles": vehicles_app}
+GROUPS: dict[str, tuple[str, str]] = {"vehicles": ("vehicles", "vehicles_app")}
+
+if TYPE_CHECKING:  # pragma: no cover
+    app: typer.Typer
+
+
+def _member(module: str, name: str) -> Any:
+    return getattr(import_module(f".{module}", __name__), name)
 
 
 def _version(value: bool) -> None:
@@ -86,13 +88,17 @@ def build_app(names: Sequence[str] | None = None) -> typer.Typer:
     group.callback()(_main)
     for name in names if names is not None else [*COMMANDS, *GROUPS]:
         if name in COMMANDS:
-            group.command(name)(COMMANDS[name])
+            group.command(name)(_member(*COMMANDS[name]))
         else:
-            group.add_typer(GROUPS[name], name=name)
+            group.add_typer(_member(*GROUPS[name]), name=name)
     return group
 
 
-app = build_app()
+def __getattr__(name: str) -> Any:
+    if name == "app":  # every command, for scripts and tests (built on first use)
+        globals()["app"] = value = build_app()
+        return value
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def main(argv: Sequence[str] | None = None) -> None:

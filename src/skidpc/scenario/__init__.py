@@ -19,11 +19,13 @@ US units with :meth:`Scenario.to_us`. The modules, by job:
 
 from __future__ import annotations
 
+from importlib import import_module
+from typing import TYPE_CHECKING, Any
+
 from .convert import _convert_tree, convert_tree, scenario_in_units, vehicle_from_us
 from .errors import ScenarioError, describe_error, format_path
 from .extensions import LOG_MODELS, TRACTION_MODELS, BogieTracks, Brakes, MaxLoad, ModelOptions
 from .files import apply_preset, load_scenario, parse_text, read_raw
-from .paths import FieldPath, parse_path
 from .rules import (
     DEFAULT_MAX_SPEED,
     DEFAULT_MIN_SPEED,
@@ -59,7 +61,22 @@ from .schema import (
     quantity,
 )
 from .validate import scenario_json_schema, validate_scenario
-from .variants import invalid_variants
+
+if TYPE_CHECKING:  # pragma: no cover
+    from .paths import FieldPath, parse_path
+    from .variants import invalid_variants
+
+#: Imported on first use: reading and validating a file needs neither.
+_LAZY = {"FieldPath": "paths", "parse_path": "paths", "invalid_variants": "variants"}
+
+
+def __getattr__(name: str) -> Any:
+    module = _LAZY.get(name)
+    if module is None:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = getattr(import_module(f".{module}", __name__), name)
+    globals()[name] = value
+    return value
 
 __all__ = [
     "BOGIE_KINDS",

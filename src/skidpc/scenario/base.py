@@ -5,8 +5,6 @@ kind into the JSON Schema (``x-unit``) and the ``[US | SI]`` suffix of its descr
 :data:`skidpc.scenario.schema.FIELD_UNITS` is derived from those declarations.
 """
 
-from __future__ import annotations
-
 from collections.abc import Mapping
 from typing import Annotated, Any, Self
 

@@ -31,7 +31,6 @@ from typing import Any, Literal
 from pydantic import BaseModel
 
 from .errors import ScenarioError, close_match
-from .paths import field_spec, parse_path
 from .schema import SECTION_MODELS, VEHICLE_MODELS
 
 DistName = Literal["normal", "lognormal", "uniform", "triangular"]
@@ -256,6 +255,8 @@ def _relations(path: str, p: Mapping[str, Any], problems: list[str]) -> None:
 def _field_range(path: str, raw: Mapping[str, Any]) -> tuple[float, float, bool] | str | None:
     """(lower, upper, integer) of the field at ``path``; a refusal for a field that takes
     no number; None when the path names no field (the validator words that)."""
+    from .paths import field_spec, parse_path  # only for a file with distributions
+
     try:
         fp = parse_path(path)
     except ScenarioError:

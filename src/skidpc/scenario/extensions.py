@@ -6,8 +6,6 @@ Every table is optional and every field opt-in: a scenario without them gives Sk
 :mod:`.schema` with the tables they belong to; the cross-field rules in :mod:`.rules`.
 """
 
-from __future__ import annotations
-
 from typing import Annotated, Literal
 
 from pydantic import Field

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import json
-import logging
 import tomllib
 from collections.abc import Mapping
 from pathlib import Path
@@ -74,6 +73,8 @@ def load_scenario(path: str | Path, preset_resolver: Any = None) -> Scenario:
     """
     scenario, found = load_uncertain_file(path, preset_resolver)
     if len(found):
+        import logging
+
         logging.getLogger("skidpc").warning(
             "%s: %d field%s given as distributions (%s); this run uses their central "
             "values (mean, mode or midpoint); 'skidpc mc' draws them",

@@ -8,7 +8,9 @@ kind into the JSON Schema (``x-unit``) and the ``[US | SI]`` suffix of its descr
 :data:`FIELD_UNITS` is derived from those declarations.
 """
 
-from __future__ import annotations
+# No ``from __future__ import annotations`` in the model modules (schema, base,
+# extensions): pydantic then reads each field's type as an object instead of evaluating a
+# string, which every command pays for at start-up.
 
 from collections.abc import Mapping
 from typing import Annotated, Any, Literal, Self
@@ -120,7 +122,7 @@ class Tires(StrictModel):
         )
 
     @model_validator(mode="after")
-    def _rim_inside_tire(self) -> Tires:
+    def _rim_inside_tire(self) -> Self:
         if not rules.rim_inside_tire(self.rim_diameter, self.diameter):
             raise ValueError(
                 f"rim_diameter ({self.rim_diameter:g}) must be smaller than the tire "
@@ -181,7 +183,7 @@ class TrackedSkidder(VehicleCommon):
     gears: list[Gear] = Field(min_length=1, max_length=6, description="lowest gear first")
 
     @model_validator(mode="after")
-    def _track_layout(self) -> TrackedSkidder:
+    def _track_layout(self) -> Self:
         if not rules.rigid_track_ok(self.track_type, self.track_rollers):
             raise ValueError("a rigid track needs track_rollers >= 1")
         if not rules.flexible_track_ok(self.track_type, self.road_wheels):
@@ -384,7 +386,7 @@ class Scenario(StrictModel):
         return self.max_load is not None
 
     @model_validator(mode="after")
-    def _cross_checks(self) -> Scenario:
+    def _cross_checks(self) -> Self:
         from .checks import first_problem
 
         problem = first_problem(self)
@@ -393,7 +395,7 @@ class Scenario(StrictModel):
         return self
 
     # ---- units
-    def to_us(self) -> Scenario:
+    def to_us(self) -> "Scenario":
         """The same scenario with every number in the seed's US customary units.
 
         Raises :class:`ScenarioError` (with the field's path) if a value valid in the
@@ -406,7 +408,7 @@ class Scenario(StrictModel):
         return us_form(self)
 
     # ---- changes
-    def replace(self, changes: Mapping[str, Any]) -> Scenario:
+    def replace(self, changes: Mapping[str, Any]) -> "Scenario":
         """A new, fully validated scenario with ``changes`` applied (same units as self).
 
         ``changes`` maps paths to values in this scenario's units: ``title``,

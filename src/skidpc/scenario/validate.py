@@ -9,13 +9,11 @@ from __future__ import annotations
 from collections.abc import Callable, Mapping
 from typing import Any, TypeVar
 
-from pydantic import BaseModel, TypeAdapter, ValidationError
+from pydantic import BaseModel, ValidationError
 
 from .convert import convert_tree
 from .errors import ScenarioError, _find_non_finite, describe_error
 from .schema import Scenario
-
-_ADAPTER: TypeAdapter[Scenario] = TypeAdapter(Scenario)
 
 M = TypeVar("M", bound=BaseModel)
 T = TypeVar("T")
@@ -56,7 +54,9 @@ def _validate(raw: Any, source: str) -> Scenario:
     if not isinstance(raw, Mapping):
         raise ScenarioError(source, ["the scenario must be a table (TOML) or an object (JSON)"])
     unexpected = (ArithmeticError, ValueError, TypeError, RecursionError)
-    return _checked(_ADAPTER.validate_python, raw, source, unexpected)
+    # The model's own validator: model_dump then uses the serializer built with it (a
+    # TypeAdapter would build the model's schema a second time on the first dump).
+    return _checked(Scenario.model_validate, raw, source, unexpected)
 
 
 def us_form(sc: Scenario, source: str = "scenario") -> Scenario:
@@ -88,7 +88,7 @@ def validate_table(model: type[M], data: Mapping[str, Any], source: str = "model
 
 def scenario_json_schema() -> dict[str, Any]:
     """JSON Schema of the scenario file (exported by ``skidpc schema``)."""
-    schema = _ADAPTER.json_schema()
+    schema = Scenario.model_json_schema()
     schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
     schema["title"] = "skidpc scenario"
     return schema
