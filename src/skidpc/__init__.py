@@ -15,8 +15,9 @@ first use, so ``import skidpc`` (and every command) starts at once.
 
 from __future__ import annotations
 
-from importlib import import_module
 from typing import TYPE_CHECKING, Any
+
+from ._lazy import lazy_attributes
 
 if TYPE_CHECKING:
     __version__: str
@@ -65,16 +66,14 @@ def _version() -> str:
         return "0.0.0"
 
 
+_lazy = lazy_attributes(__name__, _LAZY, globals())
+
+
 def __getattr__(name: str) -> Any:
     if name == "__version__":  # read from the installed metadata on first use
         globals()[name] = value = _version()
         return value
-    module = _LAZY.get(name)
-    if module is None:
-        raise AttributeError(f"module 'skidpc' has no attribute {name!r}")
-    value = getattr(import_module(f".{module}", __name__), name)
-    globals()[name] = value
-    return value
+    return _lazy(name)
 
 
 def __dir__() -> list[str]:

@@ -28,31 +28,30 @@ from .common import EXIT_INVALID, EXIT_MODEL_ERROR, EXIT_OK
 
 __all__ = ["EXIT_INVALID", "EXIT_MODEL_ERROR", "EXIT_OK", "app", "main"]
 
-#: The commands in the order ``skidpc --help`` lists them: name → (module, function).
-#: A command's module is imported only when the command is built.
-COMMANDS: dict[str, tuple[str, str]] = {
-    "run": ("run", "run_command"),
-    "validate": ("run", "validate_command"),
-    "schema": ("run", "schema_command"),
-    "rut": ("run", "rut_command"),
-    "maxload": ("maxload", "maxload_command"),
-    "batch": ("batch", "batch_command"),
-    "profile": ("profile", "profile_command"),
-    "compare": ("compare", "compare_command"),
-    "unit": ("compare", "unit_command"),
-    "serve": ("serve", "serve_command"),
-    "mc": ("uncertainty", "mc_command"),
-    "sensitivity": ("uncertainty", "sensitivity_command"),
-    "new": ("vehicles", "new_command"),
+#: The commands in the order ``skidpc --help`` lists them, by the module that defines
+#: them: command ``name`` is that module's function ``name_command``. A command's module
+#: is imported only when the command is built.
+_MODULES = {
+    "run": ("run", "validate", "schema", "rut"),
+    "maxload": ("maxload",),
+    "batch": ("batch",),
+    "profile": ("profile",),
+    "compare": ("compare", "unit"),
+    "serve": ("serve",),
+    "uncertainty": ("mc", "sensitivity"),
+    "vehicles": ("new",),
 }
-GROUPS: dict[str, tuple[str, str]] = {"vehicles": ("vehicles", "vehicles_app")}
-
-if TYPE_CHECKING:  # pragma: no cover
-    app: typer.Typer
+COMMANDS = {name: module for module, names in _MODULES.items() for name in names}
+#: The command groups: name → module (whose Typer is ``name_app``).
+GROUPS = {"vehicles": "vehicles"}
 
 
 def _member(module: str, name: str) -> Any:
     return getattr(import_module(f".{module}", __name__), name)
+
+
+if TYPE_CHECKING:  # pragma: no cover
+    app: typer.Typer
 
 
 def _version(value: bool) -> None:
@@ -88,9 +87,9 @@ def build_app(names: Sequence[str] | None = None) -> typer.Typer:
     group.callback()(_main)
     for name in names if names is not None else [*COMMANDS, *GROUPS]:
         if name in COMMANDS:
-            group.command(name)(_member(*COMMANDS[name]))
+            group.command(name)(_member(COMMANDS[name], f"{name}_command"))
         else:
-            group.add_typer(_member(*GROUPS[name]), name=name)
+            group.add_typer(_member(GROUPS[name], f"{name}_app"), name=name)
     return group
 
 

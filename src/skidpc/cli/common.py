@@ -7,9 +7,8 @@ from __future__ import annotations
 
 import sys
 from collections.abc import Callable, Sequence
-from enum import StrEnum
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated, Any
+from typing import TYPE_CHECKING, Annotated, Any, Literal
 
 import typer
 
@@ -27,40 +26,13 @@ EXIT_OK, EXIT_MODEL_ERROR, EXIT_INVALID = 0, 1, 2
 CATALOG_ENV_VAR = "SKIDPC_CATALOG"
 
 
-class Units(StrEnum):
-    us = "us"
-    si = "si"
-
-
-class Format(StrEnum):
-    table = "table"
-    json = "json"
-    csv = "csv"
-    xlsx = "xlsx"
-
-
-class ListFormat(StrEnum):
-    table = "table"
-    json = "json"
-
-
-class CatalogueFormat(StrEnum):
-    table = "table"
-    json = "json"
-    markdown = "markdown"
-
-
-class RutFormat(StrEnum):
-    table = "table"
-    json = "json"
-    csv = "csv"
-
-
-class Kind(StrEnum):
-    tracked_skidder = "tracked_skidder"
-    rubber_tired_skidder = "rubber_tired_skidder"
-    forwarder = "forwarder"
-    clambunk_skidder = "clambunk_skidder"
+#: The choices of the options (typer lists them in --help and refuses any other).
+Units = Literal["us", "si"]
+Format = Literal["table", "json", "csv", "xlsx"]
+ListFormat = Literal["table", "json"]
+CatalogueFormat = Literal["table", "json", "markdown"]
+RutFormat = Literal["table", "json", "csv"]
+Kind = Literal["tracked_skidder", "rubber_tired_skidder", "forwarder", "clambunk_skidder"]
 
 
 #: The options and arguments several commands take, each defined once.

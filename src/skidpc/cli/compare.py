@@ -12,7 +12,6 @@ import typer
 from .common import (
     CatalogOption,
     Format,
-    ListFormat,
     OutputUnitsOption,
     TableJsonOption,
     console,
@@ -80,7 +79,7 @@ def compare_command(
         ),
     ] = None,
     units: OutputUnitsOption = None,
-    fmt: TableJsonOption = ListFormat.table,
+    fmt: TableJsonOption = "table",
     catalog: CatalogOption = None,
 ) -> None:
     """Run one trail with several catalogue machines, side by side (best value marked),
@@ -118,8 +117,8 @@ def compare_command(
             problems.append(exc.report())
     if problems:
         raise fail_invalid("\n".join(problems))
-    comparison = compare(scenarios, units.value if units else None, origins)
-    if fmt is ListFormat.json:
+    comparison = compare(scenarios, units, origins)
+    if fmt == "json":
         sys.stdout.write(json.dumps(comparison.to_dict(), indent=2, allow_nan=False) + "\n")
     else:
         from ..report import comparison_table
@@ -134,7 +133,7 @@ def compare_command(
 
 def unit_command(
     file: Annotated[Path, typer.Argument(help="Sale-unit file (.toml or .json).")],
-    fmt: Annotated[Format, typer.Option("--format", help="table, json or xlsx.")] = Format.table,
+    fmt: Annotated[Format, typer.Option("--format", help="table, json or xlsx.")] = "table",
     output: Annotated[
         Path | None, typer.Option("-o", "--output", help="Write to this file.")
     ] = None,
@@ -147,7 +146,7 @@ def unit_command(
     from .files import check_files
 
     if output is not None and output.suffix.lower() == ".xlsx":
-        fmt = Format.xlsx
+        fmt = "xlsx"
     check_files([file], [("-o", output)])  # missing, empty, binary input; -o onto it
     try:
         unit_file, scenarios = load_unit(file, resolver(catalog))
@@ -155,15 +154,15 @@ def unit_command(
         raise fail_invalid(exc.report()) from None
     unit = analyse_unit(unit_file, scenarios)
     trails = [t.trail for t in unit.trails]
-    if fmt is Format.json:
+    if fmt == "json":
         emit(json.dumps(unit.to_dict(), indent=2, allow_nan=False) + "\n", output)
-    elif fmt is Format.xlsx:
+    elif fmt == "xlsx":
         from ..export import write_workbook
 
         if output is None:
             raise fail_invalid("--format xlsx needs -o FILE.xlsx")
         write_workbook(trails, output, unit)
-    elif fmt is Format.csv:
+    elif fmt == "csv":
         raise fail_invalid("unit reports are table, json or xlsx")
     else:
         from ..report import sale_unit_table

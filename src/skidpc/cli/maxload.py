@@ -13,7 +13,6 @@ from .common import (
     EXIT_MODEL_ERROR,
     EXIT_OK,
     CatalogOption,
-    ListFormat,
     OutputUnitsOption,
     TableJsonOption,
     console,
@@ -25,7 +24,7 @@ from .files import check_files
 def maxload_command(
     file: Annotated[Path, typer.Argument(help="Scenario file (.toml or .json).")],
     units: OutputUnitsOption = None,
-    fmt: TableJsonOption = ListFormat.table,
+    fmt: TableJsonOption = "table",
     catalog: CatalogOption = None,
 ) -> None:
     """The maximum load for the conditions: the largest turn weight every segment lets
@@ -37,9 +36,9 @@ def maxload_command(
 
     check_files([file])
     ((path, sc),) = load_all([file], catalog)
-    system = units.value if units else sc.units
+    system = units or sc.units
     found = max_load(sc, system)
-    if fmt is ListFormat.json:
+    if fmt == "json":
         sys.stdout.write(json.dumps({"units": system, **found.model_dump()}, indent=2) + "\n")
     else:
         console().print(max_load_table(found, system, f"{path}: maximum load"))

@@ -7,28 +7,16 @@ exit 2 (``fail_invalid``).
 
 from __future__ import annotations
 
-from enum import StrEnum
 from pathlib import Path
-from typing import Annotated, Any
+from typing import Annotated, Any, Literal
 
 import typer
 
 from .common import CatalogOption, Units, emit, fail_invalid, lazy_resolver
 
-
-class Soil(StrEnum):
-    fine = "fine"
-    coarse = "coarse"
-
-
-class Traffic(StrEnum):
-    single = "single"
-    multiple = "multiple"
-
-
-class ElevationUnit(StrEnum):
-    m = "m"
-    ft = "ft"
+Soil = Literal["fine", "coarse"]
+Traffic = Literal["single", "multiple"]
+ElevationUnit = Literal["m", "ft"]
 
 
 def _read_into(into: Path, units: Units | None) -> tuple[dict[str, Any], str]:
@@ -43,9 +31,9 @@ def _read_into(into: Path, units: Units | None) -> tuple[dict[str, Any], str]:
     if not isinstance(raw, dict):
         raise fail_invalid(f"{into}: not a scenario (a TOML table or JSON object)")
     system = str(raw.get("units", "us"))
-    if units is not None and units.value != system:
+    if units is not None and units != system:
         raise fail_invalid(
-            f"--units {units.value}: {into} is in {system} units; the segments take the "
+            f"--units {units}: {into} is in {system} units; the segments take the "
             "scenario's units (leave out --units)"
         )
     return raw, system
@@ -162,7 +150,7 @@ def profile_command(
     or by --slope-break with --min-length. With --into, the scenario with these segments.
     Every bad input: one line naming the file, exit 2."""
     raw, system = _read_into(into, units) if into is not None else (None, None)
-    system = system or (units.value if units else "us")
+    system = system or units or "us"
     from ..terrain import TerrainError, build_profile, segments_of
 
     try:
@@ -171,7 +159,7 @@ def profile_command(
             line=line,
             dem=dem,
             reverse=reverse,
-            elevation_unit=elevation_units.value if elevation_units else None,
+            elevation_unit=elevation_units,
         )
         tables = segments_of(
             profile,
@@ -181,8 +169,8 @@ def profile_command(
             min_length=min_length,
             cone_index=cone_index,
             cone_index_raster=cone_index_raster,
-            soil=soil.value if soil else None,
-            traffic=traffic.value if traffic else None,
+            soil=soil,
+            traffic=traffic,
             slash=slash,
             max_rut_depth=max_rut_depth,
         )

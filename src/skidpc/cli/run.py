@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import io
-import json
 import sys
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, Any
@@ -41,7 +40,7 @@ def _analyse(files: list[tuple[Path, Scenario]], units: Units | None) -> list[Tr
 
     trails = []
     for path, sc in files:
-        result, curves, limits = rut_curves(sc, units.value if units else None)
+        result, curves, limits = rut_curves(sc, units)
         trails.append(Trail(str(path), sc, result, curves, limits))
     return trails
 
@@ -109,22 +108,24 @@ def run_command(
 
     Several scenarios with -o book.xlsx make one workbook with a summary sheet."""
     if fmt is None:
-        fmt = Format.xlsx if output and output.suffix.lower() == ".xlsx" else Format.table
+        fmt = "xlsx" if output and output.suffix.lower() == ".xlsx" else "table"
     if plot is not None and len(files) != 1:
         raise fail_invalid("--plot draws one scenario; give one file")
     check_files(files, [("-o", output), ("--plot", plot)])
     trails = _analyse(load_all(files, catalog), units)
     if plot is not None:
         _plot(trails[0], plot)
-    if fmt is Format.json:
+    if fmt == "json":
         data: Any = [t.result.to_dict() for t in trails]
+        import json
+
         text = json.dumps(data[0] if len(data) == 1 else data, indent=2, allow_nan=False)
         emit(text + "\n", output)
-    elif fmt is Format.csv:
+    elif fmt == "csv":
         from ..export import result_csv
 
         emit("\n".join(result_csv(t.result, t.source) for t in trails), output)
-    elif fmt is Format.xlsx:
+    elif fmt == "xlsx":
         _write_xlsx(trails, output)
     else:
         _print_tables(trails, output)
@@ -151,6 +152,8 @@ def validate_command(
 
 def schema_command() -> None:
     """Print the JSON Schema of the scenario file."""
+    import json
+
     from ..scenario import scenario_json_schema
 
     sys.stdout.write(json.dumps(scenario_json_schema(), indent=2) + "\n")
@@ -161,9 +164,7 @@ def rut_command(
         Path, typer.Argument(help="Scenario file with max_rut_depth on every segment.")
     ],
     units: OutputUnitsOption = None,
-    fmt: Annotated[
-        RutFormat, typer.Option("--format", help="table, json or csv.")
-    ] = RutFormat.table,
+    fmt: Annotated[RutFormat, typer.Option("--format", help="table, json or csv.")] = "table",
     step: Annotated[
         int,
         typer.Option("--step", min=0, help="Round trips between table rows (0: about 20 rows)."),
@@ -177,22 +178,24 @@ def rut_command(
 
     check_files([file])
     ((path, sc),) = load_all([file], catalog)
-    system: UnitSystem = units.value if units else sc.units
+    system: UnitSystem = units or sc.units
     if not sc.wants_rut:
         raise fail_invalid(f"{path}: rut depth needs max_rut_depth on every segment")
     result, curves, limits = rut_curves(sc, system)
     if curves is None or limits is None or result.rut is None:
         print_result(result, console(), str(path))
         raise typer.Exit(EXIT_MODEL_ERROR)
-    if fmt is RutFormat.json:
+    if fmt == "json":
         from ..export import rut_curve_data
 
         data = finite_json(rut_curve_data(result, curves, limits))
         nulls = [d.model_dump() for d in result.diagnostics if d.code == "not_finite"]
         if nulls:  # why a number is null (the key appears only then)
             data["diagnostics"] = nulls
+        import json
+
         sys.stdout.write(json.dumps(data, indent=2, allow_nan=False) + "\n")
-    elif fmt is RutFormat.csv:
+    elif fmt == "csv":
         from ..export import rut_curve_csv
 
         sys.stdout.write(rut_curve_csv(result, curves))

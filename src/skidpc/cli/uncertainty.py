@@ -8,16 +8,14 @@ from __future__ import annotations
 import io
 import sys
 import time
-from enum import StrEnum
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated, Any
+from typing import TYPE_CHECKING, Annotated, Any, Literal
 
 import typer
 
 from .common import (
     EXIT_OK,
     CatalogOption,
-    ListFormat,
     OutputOption,
     TableJsonOption,
     Units,
@@ -33,16 +31,8 @@ if TYPE_CHECKING:  # pragma: no cover
     from ..uncertainty import UncertainScenario
 
 
-class McFormat(StrEnum):
-    table = "table"
-    json = "json"
-    xlsx = "xlsx"
-
-
-class Method(StrEnum):
-    sobol = "sobol"
-    morris = "morris"
-    oat = "oat"
+McFormat = Literal["table", "json", "xlsx"]
+Method = Literal["sobol", "morris", "oat"]
 
 
 PlotOption = Annotated[
@@ -149,23 +139,23 @@ def mc_command(
 
     check_files([file], [("-o", output), ("--plot", plot)])
     if fmt is None:
-        fmt = McFormat.xlsx if output and output.suffix.lower() == ".xlsx" else McFormat.table
-    if fmt is McFormat.xlsx and (output is None or output.suffix.lower() != ".xlsx"):
+        fmt = "xlsx" if output and output.suffix.lower() == ".xlsx" else "table"
+    if fmt == "xlsx" and (output is None or output.suffix.lower() != ".xlsx"):
         raise fail_invalid("--format xlsx needs -o FILE.xlsx")
     _check_plot(plot)
     unc = _load(file, catalog)
     bar = _Bar()
     try:
-        result = monte_carlo(unc, draws, seed, units=units.value if units else None, progress=bar)
+        result = monte_carlo(unc, draws, seed, units=units, progress=bar)
     finally:
         bar.close()
     if plot is not None:
         from ..plotting import plot_mc
 
         _write(lambda out: plot_mc(result, out), plot)
-    if fmt is McFormat.json:
+    if fmt == "json":
         emit(result.to_json() + "\n", output)
-    elif fmt is McFormat.xlsx:
+    elif fmt == "xlsx":
         from ..export import write_mc_workbook
 
         assert output is not None
@@ -181,7 +171,7 @@ def sensitivity_command(
     file: Annotated[Path, typer.Argument(help="Scenario file with distributions.")],
     method: Annotated[
         Method, typer.Option("--method", help="sobol, morris or oat (tornado).")
-    ] = Method.sobol,
+    ] = "sobol",
     quantity: Annotated[
         str,
         typer.Option(
@@ -198,7 +188,7 @@ def sensitivity_command(
     ] = None,
     seed: SeedOption = 1,
     units: UnitsOption = None,
-    fmt: TableJsonOption = ListFormat.table,
+    fmt: TableJsonOption = "table",
     out: Annotated[
         Path | None, typer.Option("-o", "--file", help="Write to this file instead.")
     ] = None,
@@ -216,11 +206,11 @@ def sensitivity_command(
     try:
         result = sensitivity(
             unc,
-            method.value,
+            method,
             quantity,
             samples=samples,
             seed=seed,
-            units=units.value if units else None,
+            units=units,
         )
     except ScenarioError as exc:
         raise fail_invalid("\n".join(f"{file}: {p}" for p in exc.problems)) from None
@@ -228,7 +218,7 @@ def sensitivity_command(
         from ..plotting import plot_sensitivity
 
         _write(lambda path: plot_sensitivity(result, path), plot)
-    if fmt is ListFormat.json:
+    if fmt == "json":
         emit(result.to_json() + "\n", out)
     else:
         from ..report import sensitivity_render

@@ -32,7 +32,7 @@ def new_command(
     preset: Annotated[
         str | None, typer.Option("--preset", help="Start from this catalogue machine.")
     ] = None,
-    units: Annotated[Units, typer.Option("--units", help="Units of the template.")] = Units.us,
+    units: Annotated[Units, typer.Option("--units", help="Units of the template.")] = "us",
     output: Annotated[
         Path | None, typer.Option("-o", "--output", help="Write the template to this file.")
     ] = None,
@@ -49,9 +49,9 @@ def new_command(
                 f"--preset {preset!r}: no catalogue machine of that name (see 'skidpc vehicles')"
             )
         machine = machines[preset]
-        if machine.kind != kind.value:
-            raise fail_invalid(f"--preset {preset!r} is a {machine.kind}, not a {kind.value}")
-    text = scenario_template(kind.value, units.value, machine.vehicle if machine else None, preset)
+        if machine.kind != kind:
+            raise fail_invalid(f"--preset {preset!r} is a {machine.kind}, not a {kind}")
+    text = scenario_template(kind, units, machine.vehicle if machine else None, preset)
     if output is not None and output.exists():
         raise fail_invalid(f"{output}: already exists; not overwritten")
     emit(text, output)
@@ -102,7 +102,7 @@ def vehicles_list(
     ctx: typer.Context,
     fmt: Annotated[
         CatalogueFormat, typer.Option("--format", help="table, json or markdown.")
-    ] = CatalogueFormat.table,
+    ] = "table",
     kind: Annotated[Kind | None, typer.Option("--kind", help="Only machines of this kind.")] = None,
     catalog: CatalogOption = None,
 ) -> None:
@@ -112,12 +112,12 @@ def vehicles_list(
         return
     machines = load_machines(catalog)
     if kind is not None:
-        machines = {n: m for n, m in machines.items() if m.kind == kind.value}
-    if fmt is CatalogueFormat.markdown:
+        machines = {n: m for n, m in machines.items() if m.kind == kind}
+    if fmt == "markdown":
         from ..catalogue import markdown_table
 
         sys.stdout.write(markdown_table(machines))
-    elif fmt is CatalogueFormat.json:
+    elif fmt == "json":
         from ..catalogue import catalogue_json
 
         sys.stdout.write(json.dumps(catalogue_json(machines), indent=2) + "\n")
@@ -140,7 +140,7 @@ def _significant(tree: Any, digits: int) -> Any:
 def vehicles_show(
     ctx: typer.Context,
     name: Annotated[str, typer.Argument(help="Catalogue name (see 'skidpc vehicles').")],
-    units: Annotated[Units, typer.Option("--units", help="Units of the table.")] = Units.us,
+    units: Annotated[Units, typer.Option("--units", help="Units of the table.")] = "us",
     catalog: CatalogOption = None,
 ) -> None:
     """Print one catalogue machine in full, as a scenario [vehicle] table."""
@@ -159,18 +159,18 @@ def vehicles_show(
     lines += [f"# estimated {k}: {v}" for k, v in m.estimates.items()]
     if m.operation:
         weight = m.operation.get("turn_weight")
-        if weight is not None and units is Units.si:
+        if weight is not None and units == "si":
             from ..units import input_from_us
 
             weight = input_from_us(weight, "weight", "si")
         shown = {"operating_cost": m.operation.get("operating_cost"), "turn_weight": weight}
-        unit = {"operating_cost": "$/hr", "turn_weight": "kg" if units is Units.si else "lb"}
+        unit = {"operating_cost": "$/hr", "turn_weight": "kg" if units == "si" else "lb"}
         lines.append(
             "# compared at (skidpc compare, the page; --cost/--turn-weight to change): "
             + ", ".join(f"{k} = {v:,.6g} {unit[k]}" for k, v in shown.items() if v is not None)
         )
     vehicle = m.vehicle
-    if units is Units.si:
+    if units == "si":
         from ..scenario import vehicle_from_us
 
         lines.append(

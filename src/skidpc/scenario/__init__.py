@@ -19,9 +19,9 @@ US units with :meth:`Scenario.to_us`. The modules, by job:
 
 from __future__ import annotations
 
-from importlib import import_module
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
+from .._lazy import lazy_attributes
 from .convert import _convert_tree, convert_tree, scenario_in_units, vehicle_from_us
 from .errors import ScenarioError, describe_error, format_path
 from .extensions import LOG_MODELS, TRACTION_MODELS, BogieTracks, Brakes, MaxLoad, ModelOptions
@@ -68,15 +68,7 @@ if TYPE_CHECKING:  # pragma: no cover
 
 #: Imported on first use: reading and validating a file needs neither.
 _LAZY = {"FieldPath": "paths", "parse_path": "paths", "invalid_variants": "variants"}
-
-
-def __getattr__(name: str) -> Any:
-    module = _LAZY.get(name)
-    if module is None:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    value = getattr(import_module(f".{module}", __name__), name)
-    globals()[name] = value
-    return value
+__getattr__ = lazy_attributes(__name__, _LAZY, globals())
 
 __all__ = [
     "BOGIE_KINDS",

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 import tomllib
 from collections.abc import Mapping
 from pathlib import Path
@@ -19,12 +18,8 @@ def parse_text(text: str, fmt: Literal["toml", "json"], source: str = "scenario"
     """Parse scenario text; raise :class:`ScenarioError` with the parser's position."""
     try:
         if fmt == "json":
-            return json.loads(text)
+            return _parse_json(text, source)
         return tomllib.loads(text)
-    except json.JSONDecodeError as exc:
-        raise ScenarioError(
-            source, [f"not valid JSON: {exc.msg} (line {exc.lineno}, column {exc.colno})"]
-        ) from None
     except tomllib.TOMLDecodeError as exc:
         raise ScenarioError(source, [f"not valid TOML: {exc}"]) from None
     except RecursionError:
@@ -32,6 +27,17 @@ def parse_text(text: str, fmt: Literal["toml", "json"], source: str = "scenario"
     except ValueError as exc:  # e.g. an integer of more than 4,300 digits
         raise ScenarioError(
             source, [f"not valid {fmt.upper()}: a number too long to read ({exc})"]
+        ) from None
+
+
+def _parse_json(text: str, source: str) -> Any:
+    import json  # imported here: most scenarios are TOML
+
+    try:
+        return json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise ScenarioError(
+            source, [f"not valid JSON: {exc.msg} (line {exc.lineno}, column {exc.colno})"]
         ) from None
 
 
