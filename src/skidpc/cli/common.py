@@ -39,7 +39,10 @@ Kind = Literal["tracked_skidder", "rubber_tired_skidder", "forwarder", "clambunk
 ScenarioFilesArgument = Annotated[
     list[Path], typer.Argument(help="Scenario files (.toml or .json).")
 ]
-OutputUnitsOption = Annotated[Units | None, typer.Option("--units", help="Units of the output.")]
+OutputUnitsOption = Annotated[
+    Units | None,
+    typer.Option("--units", help="Units of the output (default: each scenario's own)."),
+]
 TableJsonOption = Annotated[ListFormat, typer.Option("--format", help="table or json.")]
 OutputOption = Annotated[
     Path | None,

@@ -12,6 +12,7 @@ import typer
 from .common import (
     CatalogOption,
     Format,
+    OutputOption,
     OutputUnitsOption,
     TableJsonOption,
     console,
@@ -134,9 +135,7 @@ def compare_command(
 def unit_command(
     file: Annotated[Path, typer.Argument(help="Sale-unit file (.toml or .json).")],
     fmt: Annotated[Format, typer.Option("--format", help="table, json or xlsx.")] = "table",
-    output: Annotated[
-        Path | None, typer.Option("-o", "--output", help="Write to this file.")
-    ] = None,
+    output: OutputOption = None,
     catalog: CatalogOption = None,
 ) -> None:
     """Report each trail of a sale unit and the unit's volume-weighted production and cost."""

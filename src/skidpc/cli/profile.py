@@ -12,7 +12,7 @@ from typing import Annotated, Any, Literal
 
 import typer
 
-from .common import CatalogOption, Units, emit, fail_invalid, lazy_resolver
+from .common import CatalogOption, OutputOption, Units, emit, fail_invalid, lazy_resolver
 
 Soil = Literal["fine", "coarse"]
 Traffic = Literal["single", "multiple"]
@@ -122,7 +122,6 @@ ElevationUnitsOption = Annotated[
 IntoOption = Annotated[
     Path | None, typer.Option("--into", help="Put the segments into this scenario.")
 ]
-OutputOption = Annotated[Path | None, typer.Option("-o", "--output", help="Output file.")]
 
 
 def profile_command(

@@ -82,10 +82,7 @@ def _print_tables(trails: list[Trail], output: Path | None) -> None:
 
 def run_command(
     files: ScenarioFilesArgument,
-    units: Annotated[
-        Units | None,
-        typer.Option("--units", help="Units of the output (default: each scenario's own)."),
-    ] = None,
+    units: OutputUnitsOption = None,
     fmt: Annotated[
         Format | None,
         typer.Option(

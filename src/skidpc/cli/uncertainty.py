@@ -17,8 +17,8 @@ from .common import (
     EXIT_OK,
     CatalogOption,
     OutputOption,
+    OutputUnitsOption,
     TableJsonOption,
-    Units,
     console,
     emit,
     fail_invalid,
@@ -41,9 +41,6 @@ PlotOption = Annotated[
 ]
 SeedOption = Annotated[
     int, typer.Option("--seed", min=0, help="Seed of the draws (the same seed, the same numbers).")
-]
-UnitsOption = Annotated[
-    Units | None, typer.Option("--units", help="Units of the output (default: the scenario's).")
 ]
 
 
@@ -122,7 +119,7 @@ def mc_command(
     file: Annotated[Path, typer.Argument(help="Scenario file with distributions.")],
     draws: Annotated[int, typer.Option("--draws", min=1, help="Number of draws.")] = 1000,
     seed: SeedOption = 1,
-    units: UnitsOption = None,
+    units: OutputUnitsOption = None,
     fmt: Annotated[
         McFormat | None,
         typer.Option("--format", help="table, json or xlsx (default: xlsx when -o ends in .xlsx)."),
@@ -187,7 +184,7 @@ def sensitivity_command(
         ),
     ] = None,
     seed: SeedOption = 1,
-    units: UnitsOption = None,
+    units: OutputUnitsOption = None,
     fmt: TableJsonOption = "table",
     out: Annotated[
         Path | None, typer.Option("-o", "--file", help="Write to this file instead.")

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import json
 import sys
-from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
@@ -13,6 +12,7 @@ from .common import (
     CatalogOption,
     CatalogueFormat,
     Kind,
+    OutputOption,
     Units,
     console,
     emit,
@@ -33,9 +33,7 @@ def new_command(
         str | None, typer.Option("--preset", help="Start from this catalogue machine.")
     ] = None,
     units: Annotated[Units, typer.Option("--units", help="Units of the template.")] = "us",
-    output: Annotated[
-        Path | None, typer.Option("-o", "--output", help="Write the template to this file.")
-    ] = None,
+    output: OutputOption = None,
     catalog: CatalogOption = None,
 ) -> None:
     """Write a commented scenario template, with the unit beside each field."""

@@ -269,14 +269,6 @@ class Operation(StrictModel):
     )
 
     @property
-    def effective_workpace(self) -> float:
-        return self.workpace or DEFAULT_WORKPACE
-
-    @property
-    def effective_skid_resistance(self) -> float:
-        return self.skid_resistance or DEFAULT_SKID_RESISTANCE
-
-    @property
     def effective_reaction_time(self) -> float:
         """reaction_time with its default 1.5 s (C-2)."""
         return rules.DEFAULT_REACTION_TIME if self.reaction_time is None else self.reaction_time
