@@ -14,9 +14,6 @@ import numpy as np
 import numpy.typing as npt
 
 from ..models.logforces import arch_geometry_valid, arch_span, hook_height
-from ..models.rigid_log import default_log_cg_distance as _default_log_cg_distance
-from ..models.rigid_log import hold_point_height
-from ..models.rigid_log import rigid_log_valid as _rigid_log_valid
 from ..units import UnitSystem, input_from_us, input_to_us
 
 BoolArray = npt.NDArray[np.bool_]
@@ -138,7 +135,9 @@ def max_slip_ok(max_slip: Any, traction: Any, *, tracked: bool) -> BoolArray:
 def default_log_cg_distance(log_length: Any, butt_first: Any) -> Any:
     """c = 0.4·l3·T8, T8 = 1 butt first and 1.5 top first (C-4), in log_length's unit:
     :func:`skidpc.models.rigid_log.default_log_cg_distance`, the analysis's own."""
-    return _default_log_cg_distance(log_length, butt_first)[()]
+    from ..models import rigid_log  # the rigid log model (C-4) loads where it is used
+
+    return rigid_log.default_log_cg_distance(log_length, butt_first)[()]
 
 
 # The three parts of :func:`rigid_log_valid`, for the message of a refused geometry.
@@ -170,7 +169,9 @@ def rigid_log_valid(hold_height: Any, log_length: Any, hold_distance: Any, cg_di
     ``g = hold_distance`` (0 if absent) and ``c`` the given log_cg_distance or
     :func:`default_log_cg_distance`.
     """
-    return _rigid_log_valid(hold_height, log_length, hold_distance, cg_distance)
+    from ..models import rigid_log
+
+    return rigid_log.rigid_log_valid(hold_height, log_length, hold_distance, cg_distance)
 
 
 def rigid_log_terms(
@@ -185,6 +186,8 @@ def rigid_log_terms(
 
     H = hitch_height/12 ft, g = hold_distance or 0, c = log_cg_distance or 0.4·l3·T8.
     """
+    from ..models.rigid_log import hold_point_height
+
     with np.errstate(all="ignore"):  # a length that overflows once in feet: refused
         H = hold_point_height(input_to_us(hitch_height, "machine_length", units))[()]
         l3 = input_to_us(log_length, "trail_length", units)
