@@ -28,6 +28,8 @@ import sys
 import time
 from pathlib import Path
 
+from skidpc._console import YOUNG_THRESHOLD
+
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLE = "examples/cable_skidder.toml"
 
@@ -35,9 +37,11 @@ EXAMPLE = "examples/cable_skidder.toml"
 #: app that reads a TOML file into a one-field pydantic model and echoes a line. The
 #: libraries' first use (pydantic's schema machinery and plugin loader, which imports
 #: importlib.metadata; typer, which coerces its parameters with pydantic) is all it does,
-#: with the console script's two economies (no plugin discovery, no collection at exit).
+#: with the console script's economies (fewer young-generation collections, no plugin
+#: discovery, no collection at exit: ``skidpc._console``, ``skidpc.cli.main``).
 FLOOR_VALIDATE = """
 import gc, os
+gc.set_threshold(YOUNG_THRESHOLD, *gc.get_threshold()[1:])
 os.environ["PYDANTIC_DISABLE_PLUGINS"] = "__all__"
 import tomllib, numpy, typer
 from pydantic import BaseModel
@@ -55,6 +59,7 @@ try:
 finally:
     gc.freeze()
 """
+FLOOR_VALIDATE = FLOOR_VALIDATE.replace("YOUNG_THRESHOLD", str(YOUNG_THRESHOLD))
 #: ... and for ``run``: the same, printing a rich table of one row.
 FLOOR_RUN = FLOOR_VALIDATE.replace(
     'typer.echo(f"{f}: valid, {sc.units}")',

@@ -174,6 +174,32 @@ def test_exit_handlers_still_run_after_the_console_script() -> None:
     assert lines[-1] == "handler ran True"
 
 
+def test_the_console_script_collects_young_objects_less_often() -> None:
+    # skidpc._console raises the youngest generation's threshold before it imports the
+    # command line (fewer collections while a command starts); importing skidpc.cli, as a
+    # script does, leaves CPython's default
+    done = python(
+        "import atexit, gc\n"
+        "print('import', gc.get_threshold()[0])\n"
+        "from skidpc._console import YOUNG_THRESHOLD, main\n"
+        "atexit.register(lambda: print('during', gc.get_threshold()[0] == YOUNG_THRESHOLD))\n"
+        f"main(['validate', {str(EXAMPLES / 'cable_skidder.toml')!r}])\n"
+    )
+    assert done.returncode == 0, done.stderr
+    lines = done.stdout.splitlines()
+    assert lines[0] == "import 700" and lines[-1] == "during True"
+    plain = python("import gc, skidpc.cli\nprint(gc.get_threshold()[0])")
+    assert plain.stdout.strip() == "700", plain.stderr
+
+
+def test_serve_keeps_the_default_collector() -> None:
+    from skidpc._console import YOUNG_THRESHOLD, young_threshold
+
+    assert young_threshold(["serve", "--port", "8765"]) is None  # short pauses in a server
+    assert young_threshold(["run", "x.toml"]) == YOUNG_THRESHOLD
+    assert young_threshold([]) == YOUNG_THRESHOLD  # --help
+
+
 def test_si_scenario_loads_pint_but_not_the_rest() -> None:
     loaded = loaded_after(["run", str(EXAMPLES / "cable_skidder_si.toml")])
     assert "pint" in loaded  # conversions are pint's, built on first use
