@@ -159,35 +159,25 @@ def test_the_console_script_keeps_help_and_suggestions(args: list[str], expected
     assert expected in done.stdout + done.stderr
 
 
-def test_exit_handlers_still_run_after_the_console_script() -> None:
-    # main() freezes the garbage collector's objects before the interpreter exits (its last
-    # collection took about 50 ms); exit handlers and output flushing must still happen
-    done = python(
-        "import atexit, gc, sys\n"
-        "from skidpc.cli import main\n"
-        "atexit.register(lambda: print('handler ran', gc.get_freeze_count() > 0))\n"
-        f"main(['validate', {str(EXAMPLES / 'cable_skidder.toml')!r}])\n"
-    )
-    assert done.returncode == 0, done.stderr
-    lines = done.stdout.splitlines()
-    assert lines[0].endswith("valid rubber_tired_skidder scenario, 3 segments, US units")
-    assert lines[-1] == "handler ran True"
-
-
-def test_the_console_script_collects_young_objects_less_often() -> None:
+def test_the_console_script_collects_less_and_still_runs_exit_handlers() -> None:
     # skidpc._console raises the youngest generation's threshold before it imports the
-    # command line (fewer collections while a command starts); importing skidpc.cli, as a
-    # script does, leaves CPython's default
+    # command line (fewer collections while a command starts), and skidpc.cli.main freezes
+    # the collector's objects before the interpreter exits (its last collection took about
+    # 50 ms); exit handlers and output flushing must still happen
     done = python(
         "import atexit, gc\n"
-        "print('import', gc.get_threshold()[0])\n"
+        "print('before', gc.get_threshold()[0])\n"
         "from skidpc._console import YOUNG_THRESHOLD, main\n"
-        "atexit.register(lambda: print('during', gc.get_threshold()[0] == YOUNG_THRESHOLD))\n"
+        "atexit.register(lambda: print('handler ran', gc.get_freeze_count() > 0, "
+        "gc.get_threshold()[0] == YOUNG_THRESHOLD))\n"
         f"main(['validate', {str(EXAMPLES / 'cable_skidder.toml')!r}])\n"
     )
     assert done.returncode == 0, done.stderr
     lines = done.stdout.splitlines()
-    assert lines[0] == "import 700" and lines[-1] == "during True"
+    assert lines[0] == "before 700"
+    assert lines[1].endswith("valid rubber_tired_skidder scenario, 3 segments, US units")
+    assert lines[-1] == "handler ran True True"
+    # a script that imports the command line keeps CPython's collector
     plain = python("import gc, skidpc.cli\nprint(gc.get_threshold()[0])")
     assert plain.stdout.strip() == "700", plain.stderr
 

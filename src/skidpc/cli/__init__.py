@@ -6,9 +6,10 @@ could not go on); 2 invalid input (nothing computed).
 Every command starts at once: this package imports only typer; a command's module is
 imported when the command is built, and it imports the scenario schema, the models,
 rich, openpyxl, matplotlib, pint or the web app inside the command that needs them
-(``tests/test_startup.py``). The console script, :func:`main`, builds only the command
-it is asked for (typer reads every registered command's signature before it runs one);
-``app`` has them all, built on first use.
+(``tests/test_startup.py``). :func:`main`, which the console script runs (through
+:mod:`skidpc._console`), builds only the command it is asked for (typer reads every
+registered command's signature before it runs one); ``app`` has them all, built on
+first use.
 Modules: :mod:`.common` (console, exits, options), :mod:`.run` (run, validate, schema,
 rut), :mod:`.compare` (compare, unit), :mod:`.serve`, :mod:`.vehicles` (vehicles, new).
 """
@@ -101,9 +102,9 @@ def __getattr__(name: str) -> Any:
 
 
 def main(argv: Sequence[str] | None = None) -> None:
-    """The console script: a known command first on the line (``skidpc run …``) builds
-    only that command; anything else (``--help``, ``--version``, a misspelt command, which
-    gets its "did you mean") builds them all."""
+    """The command line, as the console script runs it: a known command first on the line
+    (``skidpc run …``) builds only that command; anything else (``--help``,
+    ``--version``, a misspelt command, which gets its "did you mean") builds them all."""
     args = list(sys.argv[1:] if argv is None else argv)
     # skidpc's own models are validated here; a third-party pydantic plugin has nothing to
     # observe, and discovering plugins scans every installed package's metadata.
