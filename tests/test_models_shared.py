@@ -761,3 +761,23 @@ def test_select_is_np_select(shape):
         got = select(conditions, choices, default)
         assert got.dtype == expected.dtype and got.shape == expected.shape
         np.testing.assert_array_equal(got, expected)  # NaN where NaN, same bits otherwise
+
+
+@pytest.mark.parametrize(
+    "shapes",
+    [[(), ()], [(), (3,)], [(3,), (3,), ()], [(2, 1), (1, 4), ()], [(2, 4), (4,), (2, 1)]],
+    ids=str,
+)
+def test_flat_broadcast_is_broadcast_arrays_flattened(shapes):
+    # the helper that flattens a run's inputs (np.broadcast_arrays written out)
+    from skidpc.models._arrays import flat_broadcast
+
+    rng = np.random.default_rng(3)
+    values = [rng.normal(size=s) if s else float(rng.normal()) for s in shapes]
+    values[0] = np.asarray(values[0]) * np.nan if np.ndim(values[0]) == 0 else values[0]
+    expected = [np.ravel(v) for v in np.broadcast_arrays(*(np.asarray(v, float) for v in values))]
+    got, shape = flat_broadcast(*values)
+    assert shape == np.broadcast_shapes(*shapes)
+    for g, e in zip(got, expected, strict=True):
+        assert g.dtype == np.float64 and g.shape == e.shape
+        np.testing.assert_array_equal(g, e)  # NaN where NaN, same bits otherwise

@@ -16,7 +16,7 @@ import numpy as np
 import numpy.typing as npt
 
 from ..models import logforces, production, tracks
-from ..models._arrays import select
+from ..models._arrays import flat_broadcast, select
 from ..models.logforces import LOG_MODELS
 from ..models.rut import track_rut_per_pass
 from ..results import Diagnostic, RunResult, TrackedDirection
@@ -323,12 +323,9 @@ def tracked_segments(x: TrackedInputs) -> TrackedSegments:
     gs = np.asarray(x.gear_speed, dtype=float)
     gp = np.asarray(x.gear_pull, dtype=float)
     gs, gp = np.broadcast_arrays(gs, gp)
-    arrays = np.broadcast_arrays(
-        *(np.asarray(getattr(x, n), dtype=float) for n in names), gs[..., 0]
-    )
-    shape = arrays[0].shape
-    a = dict(zip(names, (np.ravel(v) for v in arrays[:-1]), strict=True))
-    n = arrays[0].size
+    flat, shape = flat_broadcast(*(getattr(x, n) for n in names), gs[..., 0])
+    a = dict(zip(names, flat[:-1], strict=True))
+    n = flat[0].size
     speeds = np.broadcast_to(gs, (*shape, gs.shape[-1])).reshape(n, -1)
     pulls = np.broadcast_to(gp, (*shape, gp.shape[-1])).reshape(n, -1)
     _check_inputs(a, speeds, pulls)

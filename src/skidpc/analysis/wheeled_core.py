@@ -14,7 +14,7 @@ import numpy as np
 import numpy.typing as npt
 
 from ..models import logforces, production, tires, traction, traction_models
-from ..models._arrays import select
+from ..models._arrays import flat_broadcast, select
 from ..models.traction_models import DEFAULT_DEFLECTION_RATIO
 from . import braking
 from .braking import Braking
@@ -183,9 +183,11 @@ def _axles(
     a: dict[str, FloatArray],
     rated: tuple[Any, Any],
     method: str,
+    rear_geometry: tuple[FloatArray, FloatArray, FloatArray],
 ) -> tuple[_Axles, npt.NDArray[np.bool_], npt.NDArray[np.bool_]]:
     """The axles' traction terms and the two instability checks (N_front < 100,
-    N_rear <= 0) of one direction; ``rated`` = (front tire, rear tire or bogie pair) [lb]."""
+    N_rear <= 0) of one direction; ``rated`` = (front tire, rear tire or bogie pair) [lb],
+    ``rear_geometry`` the rear axle's (b·d, b, d) of :func:`_rear_geometry`."""
     bogie = a["bogie"] != 0
     C1, B1, D1 = a["cone_index"], a["width"], a["diameter"]
     fail_front = front < 100
@@ -195,7 +197,7 @@ def _axles(
     Cf = tires.freitag_numeric(C1, B1, D1, Nf * 0.5)
     tracks_on = ~np.isnan(a["track_width"])
     seed_rear = np.where(bogie, C1 * 2 * B1 * D1 / (Nr * 0.5), C1 * B1 * D1 / (Nr * 0.5))
-    bd, b, d = _rear_geometry(a)
+    bd, b, d = rear_geometry
     Cr = np.where(tracks_on, C1 * bd / (Nr * 0.5), seed_rear)
     lf = Nf * 0.5 / rated[0]
     lr = Nr * 0.5 / rated[1]
@@ -206,9 +208,8 @@ def _axles(
 def _flat(x: WheeledInputs) -> tuple[dict[str, FloatArray], tuple[int, ...]]:
     """Every array input broadcast against the others and flattened, with the common shape."""
     names = [f for f in WheeledInputs.__dataclass_fields__ if f != "traction"]
-    arrays = np.broadcast_arrays(*(np.asarray(getattr(x, f), dtype=float) for f in names))
-    a = dict(zip(names, (np.ravel(v) for v in arrays), strict=True))
-    return a, arrays[0].shape
+    flat, shape = flat_broadcast(*(getattr(x, f) for f in names))
+    return dict(zip(names, flat, strict=True)), shape
 
 
 def _rated_loads(a: dict[str, FloatArray]) -> tuple[FloatArray, FloatArray]:
@@ -293,13 +294,14 @@ def wheeled_segments(x: WheeledInputs) -> WheeledSegments:
     rear_tires = np.where(bogie, 4.0, 2.0)  # tires sharing the rear load
     rated = (WR1, np.where(bogie, 2.0 * WR2, WR2))  # seed's "N2*0.5/(2*WR2)" per bogie tire
     start = traction_models.SLIP_SEARCH_START[method]
+    geometry = _rear_geometry(a)  # the same in both directions
 
     # 3.1 log forces
     q, P1, P2, maxtens, lifts_off = _log_forces(a, T)
 
     # 3.2 loaded axle loads and checks, 3.3 loaded traction
     N1, N2 = traction.loaded_axle_loads(W, L, Xc, Yc, Xp, Yp, P1, P2, T, B)
-    out, fail_front, fail_rear = _axles(N1, N2, a, rated, method)
+    out, fail_front, fail_rear = _axles(N1, N2, a, rated, method, geometry)
     fail_tire = (N1 / 2 > WR1) | (N2 / rear_tires > WR2)
     demand = traction.BREAKOUT_FACTOR * P2 + W * np.sin(T)
     loaded, V2, weak_loaded = _travel(out, demand, (P2, (W + 2 * B) * np.sin(T)), a, method)
@@ -309,7 +311,7 @@ def wheeled_segments(x: WheeledInputs) -> WheeledSegments:
 
     # 3.4 unloaded return trip
     N5, N6 = traction.unloaded_axle_loads(W, L, Xc, Yc, T, B)
-    back, fail_front_u, fail_rear_u = _axles(N5, N6, a, rated, method)
+    back, fail_front_u, fail_rear_u = _axles(N5, N6, a, rated, method, geometry)
     climb = W * np.sin(-T)
     unloaded, V3, weak_unloaded = _travel(back, climb, ((W + 2 * B) * np.sin(-T),), a, method)
 
@@ -348,7 +350,7 @@ def wheeled_segments(x: WheeledInputs) -> WheeledSegments:
         failure=select(failures, list(range(1, len(failures) + 1)), 0),
         capacity_excess=C4,
         min_speed=a["min_speed"],
-        rear_bd=_rear_geometry(a)[0],
+        rear_bd=geometry[0],
         loaded_braking=loaded_braking,
         unloaded_braking=unloaded_braking,
     )

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from typing import Any
 
@@ -23,3 +24,28 @@ def select(conditions: Sequence[Any], choices: Sequence[Any], default: Any) -> n
     for condition, choice in zip(reversed(conditions), reversed(choices), strict=True):
         out = np.where(condition, choice, out)
     return out
+
+
+def flat_broadcast(*values: Any) -> tuple[list[npt.NDArray[np.float64]], tuple[int, ...]]:
+    """Every value as a float array broadcast against the others and flattened, with the
+    common shape: ``[np.ravel(v) for v in np.broadcast_arrays(...)]``, the same values.
+    Written out because broadcasting every input of a run (about 40) costs three times
+    more on the small arrays of one trail; a scalar is filled instead of broadcast and
+    copied, and an array of the common shape is only flattened.
+
+    >>> flat, shape = flat_broadcast(2.0, [1.0, 3.0])
+    >>> shape, [f.tolist() for f in flat]
+    ((2,), [[2.0, 2.0], [1.0, 3.0]])
+    """
+    arrays = [np.asarray(v, dtype=float) for v in values]
+    shape = np.broadcast_shapes(*{a.shape for a in arrays})
+    size = math.prod(shape)
+    flat = [
+        a.ravel()
+        if a.shape == shape
+        else np.full(size, a)
+        if a.ndim == 0
+        else np.broadcast_to(a, shape).ravel()
+        for a in arrays
+    ]
+    return flat, shape
