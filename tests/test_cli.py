@@ -614,3 +614,14 @@ def test_run_notes_slip_at_the_model_floor() -> None:
     assert "is the model's floor" in r.output
     winch = next(line for line in r.output.splitlines() if line.startswith("│ Winch tension"))
     assert "4,650" in winch and "4,654" not in winch  # to 10 lb (4,654.8)
+
+
+def test_the_kind_option_offers_exactly_the_schemas_vehicle_kinds() -> None:
+    # cli.common spells the kinds out (the schema is too heavy to import at start-up);
+    # a kind added to the schema must be offered by `skidpc new --kind` and `vehicles`
+    from typing import get_args
+
+    from skidpc.cli.common import Kind
+    from skidpc.scenario import VEHICLE_KINDS
+
+    assert sorted(get_args(Kind)) == sorted(VEHICLE_KINDS)

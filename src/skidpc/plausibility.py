@@ -28,9 +28,7 @@ from .scenario import Scenario, scenario_in_units
 from .units import UNIT_LABELS, UnitSystem
 
 if TYPE_CHECKING:  # pragma: no cover
-    # Imported where a warning is made: ``skidpc validate`` of a plausible file does
-    # not need the result models.
-    from .results import Diagnostic, RunResult
+    from .results import Diagnostic, RunResult  # imported in _warnings, where used
 
 __all__ = ["PLAUSIBLE", "Range", "check", "plausibility_warnings", "with_plausibility"]
 
@@ -144,10 +142,23 @@ def _num(v: float) -> str:
     return f"{v:,.6g}"
 
 
+def _warnings(code: str, found: list[tuple[int | None, str, str]]) -> list[Diagnostic]:
+    """Warnings of ``code`` from (segment, message, suggestion); the result models load
+    only when there is one (``skidpc validate`` of a plausible file does not need them)."""
+    if not found:
+        return []
+    from .results import Diagnostic
+
+    return [
+        Diagnostic(severity="warning", code=code, segment=j, message=m, suggestion=s)
+        for j, m, s in found
+    ]
+
+
 def value_warnings(data: dict[str, Any], system: UnitSystem) -> list[Diagnostic]:
     """``implausible_value`` warnings for a scenario's data in its own ``system``."""
     other: UnitSystem = "us" if system == "si" else "si"
-    out = []
+    found: list[tuple[int | None, str, str]] = []
     for section, name, path, segment, value in _fields(data):
         rng = PLAUSIBLE.get((section, name))
         if rng is None or isinstance(value, bool) or not isinstance(value, int | float):
@@ -172,18 +183,8 @@ def value_warnings(data: dict[str, Any], system: UnitSystem) -> list[Diagnostic]
                     f"; did you mean units = {other!r}? ({_num(value)} {o_unit} is plausible)"
                 )
                 suggestion = f'if the numbers are in {other.upper()} units, set units = "{other}"'
-        from .results import Diagnostic
-
-        out.append(
-            Diagnostic(
-                severity="warning",
-                code="implausible_value",
-                segment=segment,
-                message=message.replace("'", '"'),
-                suggestion=suggestion,
-            )
-        )
-    return out
+        found.append((segment, message.replace("'", '"'), suggestion))
+    return _warnings("implausible_value", found)
 
 
 def combination_warnings(sc: Scenario) -> list[Diagnostic]:
@@ -230,20 +231,7 @@ def combination_warnings(sc: Scenario) -> list[Diagnostic]:
                 "check the turn weight and the machine weight, and their units",
             )
         )
-    if not found:
-        return []
-    from .results import Diagnostic
-
-    return [
-        Diagnostic(
-            severity="warning",
-            code="implausible_combination",
-            segment=None,
-            message=m,
-            suggestion=s,
-        )
-        for m, s in found
-    ]
+    return _warnings("implausible_combination", [(None, m, s) for m, s in found])
 
 
 def plausibility_warnings(sc: Scenario) -> list[Diagnostic]:

@@ -12,6 +12,8 @@ from typing import TYPE_CHECKING, Annotated, Any, Literal
 
 import typer
 
+from ..units import UnitSystem
+
 if TYPE_CHECKING:  # pragma: no cover
     from rich.console import Console
 
@@ -27,7 +29,7 @@ CATALOG_ENV_VAR = "SKIDPC_CATALOG"
 
 
 #: The choices of the options (typer lists them in --help and refuses any other).
-Units = Literal["us", "si"]
+Units = UnitSystem
 Format = Literal["table", "json", "csv", "xlsx"]
 ListFormat = Literal["table", "json"]
 CatalogueFormat = Literal["table", "json", "markdown"]
