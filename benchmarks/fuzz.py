@@ -147,6 +147,8 @@ _GENERIC = [
     ("nan_float", math.inf),
     ("long_string", "x" * 200_000),
     ("long_string", "9" * 5000),
+    ("markup", "Unit 7 [north] [/x] :smile: [bold]b[/bold]"),  # rich markup, an emoji code
+    ("markup", "[/]"),
     ("lone_surrogate", "\ud800"),
     ("lone_surrogate", "ok\udfff"),
     ("deep_nesting", deep(5000)),
@@ -322,6 +324,25 @@ def check_result(sc: Any, curves: Any, result: Any) -> str | None:
         json.dumps(result.in_units("si").to_dict(), allow_nan=False).encode("utf-8")
     except (UnicodeEncodeError, ValueError) as exc:
         return f"json:{type(exc).__name__}"
+    return check_text(sc, result)
+
+
+def check_text(sc: Any, result: Any) -> str | None:
+    """The table ``skidpc run`` prints and the CSV it writes: made without an exception,
+    the title printed as written (never read as markup); None when so."""
+    import io
+
+    from skidpc.export import result_csv
+    from skidpc.report import print_result
+    from skidpc.writers import literal_console
+
+    console = literal_console(file=io.StringIO(), width=200, highlight=False)
+    print_result(result, console, "fuzz.toml")
+    text = console.file.getvalue()
+    result_csv(result, "fuzz.toml")
+    title = " ".join(sc.title.split("\n")[0][:20].split())
+    if result.segments and title and title not in " ".join(text.split()):
+        return "table:title_not_printed_as_written"
     return None
 
 

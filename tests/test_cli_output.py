@@ -149,3 +149,32 @@ def test_sensitivity_quantity_and_the_old_spelling(tmp_path: Path) -> None:
     out = tmp_path / "s.json"
     assert runner.invoke(app, [*base, "--output", str(out)]).exit_code == 0
     assert json.loads(out.read_text())["sensitivity"]["output"] == "production_mbf_per_hour"
+
+
+#: A title rich would read as markup (an unknown closing tag made ``skidpc run`` fail with
+#: a traceback) and as an emoji code.
+ODD_TITLE = "Unit 7 [north] [/x] :smile: [bold]b[/bold]"
+
+
+def _words(text: str) -> str:
+    return " ".join(text.split())  # a title wider than its table wraps at spaces
+
+
+@pytest.mark.parametrize("command", ["run", "rut"])
+def test_a_title_and_a_file_name_print_as_written(
+    tmp_path: Path, command: str, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """The grid is headed by the title (the file name without one); the rut-curve table
+    by the file name."""
+    monkeypatch.chdir(tmp_path)
+    text = Path(CABLE).read_text()
+    Path("titled.toml").write_text(text.replace('title = "', f'title = "{ODD_TITLE} — ', 1))
+    odd_name = "trail [b] :smile:.toml"
+    Path(odd_name).write_text("\n".join(ln for ln in text.splitlines() if ln[:5] != "title"))
+    cases = [(odd_name, odd_name)] + ([("titled.toml", ODD_TITLE)] if command == "run" else [])
+    for name, shown in cases:
+        r = runner.invoke(app, [command, name, "--format", "table", "-o", "out.txt"])
+        assert r.exit_code == 0, r.output
+        assert _words(shown) in _words(Path("out.txt").read_text())
+        r = runner.invoke(app, [command, name, "--format", "table"])
+        assert r.exit_code == 0 and _words(shown) in _words(r.output)

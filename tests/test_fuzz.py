@@ -113,6 +113,21 @@ def test_harness_sees_a_bad_refusal() -> None:
     assert fuzz.check_refusal([line], "zero", ("operation", "turn_weight")) is None
 
 
+def test_harness_prints_the_table_and_sees_a_title_lost() -> None:
+    """Each result that ran is printed as ``skidpc run`` prints it: a title rich would read
+    as markup is printed as written; a table without its title is a failure. Marked-up
+    text is among the mutations, titles included."""
+    data = raw()
+    data["title"] = "Unit 7 [north] [/x] :smile:"
+    sc = skidpc.load(data)
+    result = skidpc.run(sc)
+    assert fuzz.check_text(sc, result) is None
+    other = sc.replace({"title": "Another title"})
+    assert fuzz.check_text(other, result) == "table:title_not_printed_as_written"
+    kinds = {(kind, loc) for _, _, kind, loc, _, _ in fuzz.cases(3000, 24)}
+    assert ("markup", ("title",)) in kinds
+
+
 def test_harness_sees_an_echo_a_bad_draw_and_a_slow_stage() -> None:
     value = "y" * 5000
     assert fuzz.fu.echoes_too_much([f"a.b = '{value[:200]}': no"], {"k": [value]})

@@ -170,20 +170,27 @@ def test_a_long_list_of_segments_is_shortened_to_runs() -> None:
 
 
 def test_fast_writer_matches_rich_on_odd_tables(monkeypatch: pytest.MonkeyPatch) -> None:
-    """Empty cells, one row, no rows, wide characters, a title wider than the table."""
+    """Empty cells, one row, no rows, wide characters, a title wider than the table; text
+    that rich would read as markup or an emoji code, printed as written by both writers
+    (on a console that reads markup)."""
     tables = []
     for rows in (0, 1, 3):
         t = TextTable(
-            "A title longer than the narrow table it heads, so rich wraps it",
+            "A title longer than the narrow table it heads, so rich wraps it [north] [/x]",
             [("", "left"), ("Max (m³)", "right"), ("—", "left")],
+            subtitle="[bold]b[/bold] :smile:",
         )
         for i in range(rows):
             t.add_row(f"Segment {i}", "" if i == 1 else f"{i * 1234:,}", "漢字—", style="bold")
+        t.add_row("[red]r[/red]", ":smile:", "[/]")
         tables.append(t)
     slow = [_text(t) for t in tables]
     monkeypatch.setattr(writers, "FAST_CELLS", 0)
     assert [_text(t) for t in tables] == slow
     assert slow[2].count("│ Segment") == 3
+    for text in slow:
+        assert "[north] [/x]" in text and "[bold]b[/bold] :smile:" in text
+        assert "│ [red]r[/red] │" in text and "│ :smile: │" in text and "│ [/]" in text
 
 
 def test_a_wide_grid_is_printed_in_blocks_of_segments() -> None:

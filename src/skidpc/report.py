@@ -212,10 +212,11 @@ def render(result: RunResult, source: str = "", travel: str | None = None) -> Gr
     title = result.title or source
     parts: list[Any] = []
     grid = TextTable(
-        f"{title}\n[dim]{result.vehicle_kind}, {result.units.upper()} units[/]",
+        title,
         [("Quantity", "left"), ("Unit", "left")]
         + [(f"Seg {s.index}", "right") for s in result.segments],
         key_columns=2,
+        subtitle=f"{result.vehicle_kind}, {result.units.upper()} units",
     )
     for name, unit, values, dec in grid_rows(result):
         grid.add_row(name, unit, *fmt_all(values, dec))
@@ -321,11 +322,11 @@ def comparison_table(comparison: Comparison, title: str) -> Table:
             table.add_row(quantity, unit, *cells, style="dim")
     for row in comparison.rows:
         dec = 0 if row.unit == "trips" else 2 if row.unit[0] == "$" or "/hr" in row.unit else 1
-        cells = []
+        marked: list[Text | str] = []
         for i in range(len(row.values)):
             text = row.text(i, dec)
-            cells.append(f"[bold green]{text} *[/]" if i in row.best else text)
-        table.add_row(row.quantity, row.unit, *cells)
+            marked.append(Text(f"{text} *", style="bold green") if i in row.best else text)
+        table.add_row(row.quantity, row.unit, *marked)
     return table
 
 

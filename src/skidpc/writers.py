@@ -161,8 +161,15 @@ class TextTable:
     not (:data:`FAST_CELLS`, :data:`PAGE_COLUMNS`). ``key_columns`` leading columns name
     the rows (repeated in every block); the others are the data."""
 
-    def __init__(self, title: str, columns: list[tuple[str, str]], key_columns: int = 1):
-        self.title = title  # rich markup allowed
+    def __init__(
+        self,
+        title: str,
+        columns: list[tuple[str, str]],
+        key_columns: int = 1,
+        subtitle: str = "",
+    ):
+        self.title = title  # printed as written, as every cell (no rich markup)
+        self.subtitle = subtitle  # a dim line under the title
         self.columns = columns  # (header, "left" | "right")
         self.key_columns = key_columns
         self.rows: list[list[str]] = []
@@ -178,31 +185,39 @@ class TextTable:
         """The rich ``Table`` of the key columns and data columns ``first:stop``."""
         keep = self._keep(first, stop)
         from rich.table import Table
+        from rich.text import Text
 
-        table = Table(title=self.title if title else None, title_justify="left")
+        table = Table(title=self.heading() if title else None, title_justify="left")
         for k in keep:
             header, justify = self.columns[k]
-            table.add_column(header, justify=justify)  # type: ignore[arg-type]
+            table.add_column(Text(header), justify=justify)  # type: ignore[arg-type]
         for row, style in zip(self.rows, self.styles, strict=True):
-            table.add_row(*(row[k] for k in keep), style=style)
+            table.add_row(*(Text(row[k]) for k in keep), style=style)
         return table
+
+    def heading(self) -> Text | None:
+        """The title as rich prints a table's (style ``table.title``), its subtitle dim;
+        None without a title."""
+        if not self.title:
+            return None
+        from rich.text import Text
+
+        heading = Text(self.title, style="table.title")
+        if self.subtitle:
+            heading.append("\n" + self.subtitle, style="dim")
+        return heading
 
     def _keep(self, first: int, stop: int | None) -> list[int]:
         n, k = len(self.columns), self.key_columns
         end = n if stop is None else min(n, k + stop)
         return [*range(k), *range(k + first, end)]
 
-    def _plain(self) -> bool:
-        """Cells rich would print as they are (no markup, no emoji codes)."""
-        text = "".join(h for h, _ in self.columns) + "".join("".join(r) for r in self.rows)
-        return "[" not in text and ":" not in text
-
     def _blocks(self, max_width: int) -> list[tuple[list[int], list[int], bool]] | None:
         """The blocks of columns the plain writer prints at ``max_width``, each as (columns,
-        widths, with the title), or None when rich prints the table (small, marked up, or
-        too wide with few data columns)."""
+        widths, with the title), or None when rich prints the table (small, or too wide
+        with few data columns)."""
         cells = len(self.columns) * (len(self.rows) + 1)
-        if cells <= FAST_CELLS or not self._plain():
+        if cells <= FAST_CELLS:
             return None
         widths = self._widths()
         if sum(widths) + len(widths) + 1 <= max_width:
@@ -237,8 +252,8 @@ class TextTable:
             return False
         box = _box(console, console.options)
         for keep, widths, title in blocks:
-            if title and self.title:
-                heading = console.render_str(self.title, style="table.title", highlight=False)
+            heading = self.heading() if title else None
+            if heading is not None:
                 width = sum(widths) + len(widths) + 1
                 console.print(heading, width=width, justify="left", highlight=False)
             console.file.write("\n".join(line for line, _ in self._lines(box, keep, widths)))
@@ -305,8 +320,8 @@ class TextTable:
 
         table_width = sum(widths) + len(widths) + 1
         render_options = options.update(width=table_width, highlight=False, height=None)
-        if title and self.title:
-            heading = console.render_str(self.title, style="table.title", highlight=False)
+        heading = self.heading() if title else None
+        if heading is not None:
             yield from console.render(heading, render_options.update(justify="left"))
         new_line = Segment.line()
         plain: list[str] = []  # unstyled lines, given to rich together
@@ -320,6 +335,15 @@ class TextTable:
             yield Segment(text, console.get_style(style))
             yield new_line
         yield Segment("\n".join(plain) + "\n")
+
+
+def literal_console(**options: Any) -> Console:
+    """A rich ``Console`` (``options`` as rich's) that prints text as written: a title
+    such as ``Unit 7 [north]`` or ``ridge :smile:`` is the user's, not rich markup or an
+    emoji code (styles come from ``Text`` and ``style=``, never from a string)."""
+    from rich.console import Console
+
+    return Console(markup=False, emoji=False, **options)
 
 
 def _box(console: Console, options: ConsoleOptions) -> Any:

@@ -115,9 +115,9 @@ class Group(_PlainHelp, TyperGroup):
 
 
 def console(stderr: bool = False) -> Console:
-    from rich.console import Console
+    from ..writers import literal_console
 
-    return Console(
+    return literal_console(
         stderr=stderr,
         highlight=False,
         soft_wrap=False,
@@ -193,14 +193,12 @@ def show(render: Any, output: Path | None, width: int = 200) -> None:
     """Print a rich renderable, or write it as plain text to ``output`` (``emit``)."""
     import io
 
-    from rich.console import Console
-
-    from ..writers import print_all
+    from ..writers import literal_console, print_all
 
     if output is None:
         print_all(console(), [render])
         return
-    out = Console(file=io.StringIO(), width=width, highlight=False)
+    out = literal_console(file=io.StringIO(), width=width, highlight=False)
     print_all(out, [render])
     assert isinstance(out.file, io.StringIO)
     emit(out.file.getvalue(), output)

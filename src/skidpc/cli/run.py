@@ -94,12 +94,15 @@ def _plot(trail: Trail, out: Path) -> None:
 
 
 def _print_tables(trails: list[Trail], output: Path | None) -> None:
-    from rich.console import Console
-
     from ..report import print_result
     from ..travel import travel_line
+    from ..writers import literal_console
 
-    out = console() if output is None else Console(file=io.StringIO(), width=200, highlight=False)
+    out = (
+        console()
+        if output is None
+        else literal_console(file=io.StringIO(), width=200, highlight=False)
+    )
     for t in trails:
         print_result(t.result, out, t.source, travel_line(t.scenario, t.result.units))
     if output is not None:

@@ -149,11 +149,11 @@ def terminal_times_command(
 
 
 def _print(table: object, output: OutputOption) -> None:
-    from rich.console import Console
+    from ..writers import literal_console
 
     if output is None:
-        Console(width=160).print(table)
+        literal_console(width=160).print(table)
         return
     with output.open("w", encoding="utf-8") as handle:
-        Console(file=handle, width=160).print(table)
+        literal_console(file=handle, width=160).print(table)
     wrote(output)
