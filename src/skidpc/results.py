@@ -5,8 +5,6 @@ whole result once for output. Numbers are kept at full precision; rounding belon
 the table, the page and the workbook's display formats.
 """
 
-from __future__ import annotations
-
 import json
 from typing import Any, ClassVar, Literal, NamedTuple, Self
 
@@ -122,7 +120,7 @@ class Diagnostic(BaseModel):
         template: str,
         suggestion: str | None = None,
         **values: Measure | str | int,
-    ) -> Diagnostic:
+    ) -> "Diagnostic":
         """A diagnostic whose message is ``template`` formatted with ``values`` (US units).
 
         Made without validation (the analysis gives the types the fields declare; a
@@ -139,13 +137,13 @@ class Diagnostic(BaseModel):
     @classmethod
     def _made(
         cls, fields: dict[str, Any], template: str | None, values: dict[str, Measure | str | int]
-    ) -> Diagnostic:
+    ) -> "Diagnostic":
         """A diagnostic of every field in ``fields`` (in field order), with its message's
         template and values (:func:`built`)."""
         out: Diagnostic = built(cls, fields, {"_template": template, "_values": values})
         return out
 
-    def in_units(self, system: UnitSystem) -> Diagnostic:
+    def in_units(self, system: UnitSystem) -> "Diagnostic":
         """The same diagnostic with its message quoting values in ``system``."""
         # the private attributes read where pydantic keeps them: ``self._template`` goes
         # through BaseModel.__getattr__ (some 3 µs; a long trail has thousands of these)
@@ -412,7 +410,7 @@ class RunResult(BaseModel):
 
     def with_source(
         self, source: str | None = None, scenario: Any = None, curves: Any = None
-    ) -> RunResult:
+    ) -> "RunResult":
         """This result remembering the file its scenario was read from (the ``source`` key
         of the result JSON) and, when given, the scenario and the function that computes
         its rut curves, ``curves(scenario, units, round_trips)`` (as
@@ -478,7 +476,7 @@ class RunResult(BaseModel):
     def error(self) -> Diagnostic | None:
         return next((d for d in self.diagnostics if d.severity == "error"), None)
 
-    def in_units(self, system: UnitSystem) -> RunResult:
+    def in_units(self, system: UnitSystem) -> "RunResult":
         """This result (computed in US units) with every quantity in ``system`` and every
         message worded in it."""
         if system == self.units:
@@ -496,7 +494,7 @@ class RunResult(BaseModel):
             }
         )
 
-    def _in_units_in_place(self, system: UnitSystem) -> RunResult:
+    def _in_units_in_place(self, system: UnitSystem) -> "RunResult":
         """:meth:`in_units` of a result just made, that no one else holds: its segments'
         and rut rows' numbers are scaled where they are (0.2 s less for 10,000 segments
         than copying 40,000 tables); the result itself is unusable afterwards. The

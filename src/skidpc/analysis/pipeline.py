@@ -73,7 +73,7 @@ def _per_variant(value: Any, variants: int) -> FloatArray:
     return np.broadcast_to(np.asarray(value, dtype=float).reshape(-1), (variants,))
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False, repr=False)  # arrays: no == or repr
 class Evaluation:
     """A machine model over a profile for ``V`` variants (US units; arrays ``(V, ...)``).
 

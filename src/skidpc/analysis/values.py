@@ -50,7 +50,7 @@ def _surface_ceilings(names: npt.NDArray[Any], kind: str, direction: str) -> npt
     return np.asarray(table, dtype=float)[inverse].reshape(names.shape)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False, repr=False)  # arrays: no == or repr
 class LoadAndProfile:
     """The load and trail inputs of every machine model's array core (US units; any
     field may be an array, broadcast against the others)."""

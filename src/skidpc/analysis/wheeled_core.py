@@ -27,7 +27,7 @@ ArrayLike = npt.ArrayLike
 MPH = traction.FT_PER_MIN_PER_MPH
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False, repr=False)  # arrays: no == or repr
 class WheeledInputs(LoadAndProfile):
     """Machine, load and segment inputs in US units; any field may be an array (broadcast).
 
@@ -83,7 +83,7 @@ class WheeledInputs(LoadAndProfile):
     memo: dict[str, Any] | None = None
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False, repr=False)  # arrays: no == or repr
 class WheeledSegments:
     """Per-segment arrays of :func:`wheeled_segments` (US units; speeds in mph)."""
 

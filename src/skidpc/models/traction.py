@@ -226,7 +226,7 @@ class NarrowableForce(Protocol):
         ...
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False, repr=False)  # arrays: no == or repr
 class Axles:
     """Traction terms of the front axle and the rear axle or bogie in one direction of
     travel (model-notes §3.3, §3.4; extensions.md C-1, C-5); loads NaN where unstable."""
