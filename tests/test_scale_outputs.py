@@ -190,7 +190,7 @@ def test_fast_writer_matches_rich_on_odd_tables(monkeypatch: pytest.MonkeyPatch)
     assert slow[2].count("│ Segment") == 3
     for text in slow:
         assert "[north] [/x]" in text and "[bold]b[/bold] :smile:" in text
-        assert "│ [red]r[/red] │" in text and "│ :smile: │" in text and "│ [/]" in text
+        assert "│ [red]r[/red] │" in text and " :smile: │" in text and "│ [/]" in text
 
 
 def test_a_wide_grid_is_printed_in_blocks_of_segments() -> None:

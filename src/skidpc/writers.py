@@ -12,7 +12,8 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
-from itertools import filterfalse, repeat
+from itertools import filterfalse
+from operator import itemgetter
 from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -265,44 +266,53 @@ class TextTable:
         return self._columns()[0]
 
     def _columns(self) -> tuple[list[int], list[list[str]]]:
-        """Each column's width (padding included) and its header and cells padded to it,
-        made once (a grid in blocks repeats its key columns in every block)."""
+        """Each column's width (padding included), and the header and every row with each
+        cell padded to its column's width, made once (a grid in blocks repeats its key
+        columns in every block). Row by row: a grid of 10,000 segments has 10,000
+        columns of some twenty cells."""
         if self._made is not None:
             return self._made
-        from rich.cells import cell_len
-
-        cells = [list(c) for c in zip(*self.rows, strict=True)] or [[] for _ in self.columns]
-        widths, padded = [], []
-        for (header, justify), column in zip(self.columns, cells, strict=True):
-            texts = [header, *column]
-            plain = "".join(texts).isascii()  # a column at a time
-            if plain:
-                width = max(map(len, texts))
-            else:  # a few distinct texts are not ASCII ("—", "m³"): measured once each
-                odd = set(filterfalse(str.isascii, texts))
-                ascii_width = max(map(len, filter(str.isascii, texts)), default=0)
-                width = max(ascii_width, *map(cell_len, odd))
-            widths.append(2 + width)
-            padded.append(_padded(texts, width, justify, plain))
-        self._made = widths, padded
+        rows = [[h for h, _ in self.columns], *self.rows]
+        odd = _odd_widths(rows)
+        lengths = [list(map(len, row)) for row in rows]
+        if odd:
+            for row, length in zip(rows, lengths, strict=True):
+                for i, text in enumerate(row):
+                    if text in odd:
+                        length[i] = odd[text]
+        widths = list(map(max, *lengths)) if len(lengths) > 1 else lengths[0]
+        left = [k for k, (_, justify) in enumerate(self.columns) if justify != "right"]
+        padded = []
+        for row in rows:
+            cells = list(map(str.rjust, row, widths))
+            for k in left:
+                cells[k] = row[k].ljust(widths[k])
+            if odd:  # wide or zero-width characters: padded by cells, not by characters
+                for i, text in enumerate(row):
+                    if text in odd:
+                        pad = " " * (widths[i] - odd[text])
+                        cells[i] = text + pad if i in left else pad + text
+            padded.append(cells)
+        self._made = [2 + w for w in widths], padded
         return self._made
 
     def _lines(self, box: Any, keep: list[int], widths: list[int]) -> list[tuple[str, str]]:
         """Columns ``keep`` (of ``widths``) as rich's ``Table._render`` writes them, line by
         line with each line's style (a row's style over the whole line)."""
         padded = self._columns()[1]
+        pick = itemgetter(*keep) if len(keep) > 1 else lambda row: (row[keep[0]],)
         out = [(box.get_top(widths), "")]
         vertical = f" {box.head_vertical} "
-        head = vertical.join(padded[k][0] for k in keep)
-        out.append((f"{box.head_left} {head} {box.head_right}", "table.header"))
+        out.append(
+            (f"{box.head_left} {vertical.join(pick(padded[0]))} {box.head_right}", "table.header")
+        )
         out.append((box.get_row(widths, "head", edge=True), ""))
         mid = (f"{box.mid_left} ", f" {box.mid_vertical} ", f" {box.mid_right}")
         foot = (f"{box.foot_left} ", f" {box.foot_vertical} ", f" {box.foot_right}")
         last = len(self.rows) - 1
-        rows = zip(*(padded[k][1:] for k in keep), strict=True)
-        for i, (cells, style) in enumerate(zip(rows, self.styles, strict=True)):
+        for i, (cells, style) in enumerate(zip(padded[1:], self.styles, strict=True)):
             left, sep, right = foot if i == last else mid
-            out.append((left + sep.join(cells) + right, style))
+            out.append((left + sep.join(pick(cells)) + right, style))
         out.append((box.get_bottom(widths), ""))
         return out
 
@@ -361,25 +371,17 @@ def print_all(console: Console, parts: Sequence[Any]) -> None:
             console.print(part)
 
 
-def _padded(texts: list[str], width: int, justify: str, plain: bool = False) -> list[str]:
-    """``texts`` padded with spaces to ``width`` terminal cells, on the left (``right``)
-    or on the right; ``plain``: every text is ASCII (one cell a character)."""
+def _odd_widths(rows: list[list[str]]) -> dict[str, int]:
+    """The cells of ``rows`` whose terminal width is not their length (wide or zero-width
+    characters), with their widths; a row of ASCII text is passed over at once."""
     from rich.cells import cell_len
 
-    odd = (
-        set()
-        if plain
-        else {t for t in set(filterfalse(str.isascii, texts)) if cell_len(t) != len(t)}
-    )
-    if odd:  # wide or zero-width characters: pad by cells, not by characters
-        pad = {t: " " * (width - cell_len(t)) for t in odd}
-        return [
-            (pad[t] + t if justify == "right" else t + pad[t])
-            if t in pad
-            else (t.rjust(width) if justify == "right" else t.ljust(width))
-            for t in texts
-        ]
-    return list(map(str.rjust if justify == "right" else str.ljust, texts, repeat(width)))
+    odd: dict[str, int] = {}
+    for row in rows:
+        if not "".join(row).isascii():
+            for text in set(filterfalse(str.isascii, row)) - odd.keys():
+                odd[text] = cell_len(text)
+    return {t: w for t, w in odd.items() if w != len(t)}
 
 
 #: More diagnostics than this are printed by :class:`Diagnostics` (the same text).
