@@ -66,6 +66,20 @@ def test_brackets_in_help_texts_are_shown(command: tuple[str, ...]) -> None:
             assert token in shown, (command, token)
 
 
+@pytest.mark.parametrize("group", [(), ("vehicles",)], ids=["skidpc", "vehicles"])
+def test_the_list_of_commands_gives_each_one_line_of_help(group: tuple[str, ...]) -> None:
+    """On a wide terminal each command's first paragraph is one line of the list (typer
+    kept the docstrings' line breaks, which made ragged lines at any width)."""
+    _, cmd = _params(*group)
+    result = runner.invoke(app, [*group, "--help"], env={"COLUMNS": "2000"})
+    lines = result.output.splitlines()
+    for name, sub in cmd.commands.items():
+        first = " ".join((sub.help or "").split("\n\n")[0].split())  # escaped already
+        shown = [ln for ln in lines if re.match(rf"│ {re.escape(name)}\s", ln)]
+        assert len(shown) == 1, (name, shown)
+        assert first.replace("\\[", "[") in shown[0], (name, first)
+
+
 def test_the_texts_named_in_the_issue() -> None:
     assert "[max_load] limits" in " ".join(help_of("maxload").split())
     assert "as a scenario [vehicle] table" in help_of("vehicles", "show")

@@ -77,15 +77,22 @@ def escape_markup(text: str) -> str:
 
 
 class _PlainHelp:
-    """A command's help as written: brackets escaped from rich markup, and a flag
+    """A command's help as written: brackets escaped from rich markup, its first
+    paragraph one line in the list of commands (wrapped to the terminal), and a flag
     (``--strict``, ``--open``, ``--help``) shown as a flag, without a ``<bool>`` type."""
 
     help: str | None
     params: list[Any]
 
+    short_help: str | None
+
     def _escape_help(self) -> None:
         if self.help:
             self.help = escape_markup(self.help)
+            first = self.help.split("\n\n")[0]
+            if not self.short_help and not first.startswith("\b"):
+                # the line of the commands' list: typer keeps the docstring's line breaks
+                self.short_help = " ".join(first.split())
         for param in self.params:
             if getattr(param, "help", None):
                 param.help = escape_markup(param.help)
