@@ -106,7 +106,7 @@ def _notes(
 
 def _parse(path: Path, origin: str) -> Machine:
     try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
+        data = tomllib.loads(path.read_text(encoding="utf-8-sig"))  # a byte-order mark passed over
     except (OSError, UnicodeDecodeError) as exc:
         raise ScenarioError(str(path), [f"cannot be read: {exc}"]) from None
     except tomllib.TOMLDecodeError as exc:

@@ -39,7 +39,7 @@ def read_features(path: Path) -> list[Feature]:
     if not path.is_file():
         raise PlanError(f"{path}: file not found")
     try:
-        data = json.loads(path.read_text(encoding="utf-8"))
+        data = json.loads(path.read_text(encoding="utf-8-sig"))  # a byte-order mark passed over
     except (OSError, UnicodeDecodeError) as exc:
         raise PlanError(f"{path}: cannot read ({_first_line(exc)})") from None
     except json.JSONDecodeError as exc:

@@ -19,7 +19,9 @@ LONG_TOML = 50_000
 
 
 def parse_text(text: str, fmt: Literal["toml", "json"], source: str = "scenario") -> Any:
-    """Parse scenario text; raise :class:`ScenarioError` with the parser's position."""
+    """Parse scenario text; raise :class:`ScenarioError` with the parser's position. A
+    byte-order mark at the start (as some Windows editors write UTF-8) is passed over."""
+    text = text.removeprefix("\ufeff")
     try:
         if fmt == "json":
             return _parse_json(text, source)

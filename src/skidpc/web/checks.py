@@ -71,9 +71,9 @@ def _read_or_refused(data: Any, problem: str | None) -> Any:
 def read_file(body: bytes) -> Any:
     """The data of an uploaded TOML or JSON file (JSON when it starts with ``{``); a
     refusal when it is not UTF-8, parses as neither, nests too deep or holds a number
-    too long to read."""
+    too long to read. A byte-order mark at the start is passed over."""
     try:
-        text = body.decode("utf-8")
+        text = body.decode("utf-8-sig")
     except UnicodeDecodeError:
         raise ScenarioProblemError(["the file is not UTF-8 text"]) from None
     problem, data = None, None

@@ -15,7 +15,6 @@ import json
 import math
 import re
 import tempfile
-import tomllib
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any, Literal
@@ -362,19 +361,6 @@ def set_path(data: dict[str, Any], path: str, value: Any) -> None:
             table = items[int(index) - 1]
 
 
-def _import(body: bytes) -> bytes:
-    try:
-        text = body.decode("utf-8")
-    except UnicodeDecodeError:
-        raise ScenarioProblemError(["the file is not UTF-8 text"]) from None
-    try:
-        data = json.loads(text) if text.lstrip().startswith("{") else tomllib.loads(text)
-    except (json.JSONDecodeError, tomllib.TOMLDecodeError, RecursionError) as exc:
-        raise ScenarioProblemError([f"neither TOML nor JSON: {str(exc)[:200]}"]) from None
-    scenario_of(data)
-    return to_json(data)
-
-
 ANSWERS: dict[str, Callable[..., bytes]] = {
     "run": _run,
     "validate": _validate,
@@ -385,7 +371,6 @@ ANSWERS: dict[str, Callable[..., bytes]] = {
     "compare": _compare,
     "xlsx": _xlsx,
     "toml": _toml,
-    "import": _import,
 }
 
 
