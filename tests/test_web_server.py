@@ -302,3 +302,24 @@ def test_an_ordinary_keep_alive_client_is_answered(quick_server: int) -> None:
             assert http.get("/api/vehicles").status_code == 200
         r: Any = http.post("/api/run", json=EXAMPLE)
         assert r.status_code == 200
+
+
+def test_a_port_in_use_or_a_foreign_address_is_one_line_before_anything_starts() -> None:
+    """The socket is bound before the app, its workers and the "serving on" line: a port
+    already listened on, or an address of another machine, is a refusal (exit 2) that
+    says which option to change (uvicorn's own error came after "serving on")."""
+    from typer.testing import CliRunner
+
+    from skidpc.cli import app
+
+    with socket.socket() as busy:
+        busy.bind(("127.0.0.1", 0))
+        busy.listen()
+        port = busy.getsockname()[1]
+        r = CliRunner().invoke(app, ["serve", "--port", str(port)])
+    assert r.exit_code == 2
+    assert f"--port {port}: the port is in use on 127.0.0.1" in r.output
+    assert "serving on" not in r.output and "Traceback" not in r.output
+    r = CliRunner().invoke(app, ["serve", "--host", "192.0.2.1", "--port", str(_free_port())])
+    assert r.exit_code == 2  # 192.0.2.1: TEST-NET-1 (RFC 5737), no machine's address
+    assert r.output.strip() == "--host 192.0.2.1: not an address of this machine"

@@ -54,8 +54,12 @@ def serve_command(
     from ..scenario import ScenarioError
     from ..web.app import create_app
     from ..web.middleware import allowed_hosts
-    from ..web.server import serve
+    from ..web.server import listen_problem, listening_socket, serve
 
+    try:  # before the app and its workers start, and before "serving on" is said
+        sock = listening_socket(host, port)
+    except OSError as exc:
+        raise fail_invalid(listen_problem(host, port, exc)) from None
     log = logging.getLogger("skidpc.web")
     if not log.handlers:
         handler = logging.StreamHandler()
@@ -65,6 +69,7 @@ def serve_command(
     try:
         application = create_app(catalog, allowed_hosts(host, allow_host or ()))
     except ScenarioError as exc:
+        sock.close()
         raise fail_invalid(exc.report()) from None
     url = f"http://{'127.0.0.1' if host in ('0.0.0.0', '::') else host}:{port}/"
     console(stderr=True).print(
@@ -72,4 +77,4 @@ def serve_command(
     )
     if open_browser:
         threading.Timer(1.0, open_page, (url,)).start()
-    serve(application, host, port)  # slow clients time out; SIGTERM stops the workers
+    serve(application, host, port, sock)  # slow clients time out; SIGTERM stops the workers

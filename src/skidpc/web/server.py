@@ -147,7 +147,38 @@ class Server(uvicorn.Server):
         await super().shutdown(sockets)
 
 
-def serve(app: Any, host: str, port: int) -> None:
-    """Run ``app`` (its worker pool ``app.state.analyses``) until SIGTERM or Ctrl+C."""
+def listening_socket(host: str, port: int) -> socket.socket:
+    """A TCP socket bound to ``host`` (an IPv6 address when it holds ``:``) and ``port``,
+    as uvicorn binds one; raises :class:`OSError` (the port in use, an address of
+    another machine) before anything is started or announced."""
+    family = socket.AF_INET6 if ":" in host else socket.AF_INET
+    sock = socket.socket(family=family, type=socket.SOCK_STREAM, proto=socket.IPPROTO_TCP)
+    try:
+        sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+        sock.bind((host, port))
+    except OSError:
+        sock.close()
+        raise
+    sock.set_inheritable(True)
+    return sock
+
+
+def listen_problem(host: str, port: int, error: OSError) -> str:
+    """The line that says why ``skidpc serve`` cannot listen on ``host``:``port``."""
+    import errno
+
+    if error.errno == errno.EADDRINUSE:
+        return f"--port {port}: the port is in use on {host} (another skidpc serve?); give another"
+    if error.errno in (errno.EADDRNOTAVAIL, errno.EAFNOSUPPORT):
+        return f"--host {host}: not an address of this machine"
+    if isinstance(error, socket.gaierror):
+        return f"--host {host}: unknown host name ({error.strerror})"
+    return f"cannot listen on {host}:{port}: {error.strerror or error}"
+
+
+def serve(app: Any, host: str, port: int, sock: socket.socket | None = None) -> None:
+    """Run ``app`` (its worker pool ``app.state.analyses``) until SIGTERM or Ctrl+C, on
+    ``sock`` (:func:`listening_socket`; bound here when None)."""
     pool = getattr(app.state, "analyses", None)
-    Server(config(app, host, port), pool.stop if pool is not None else None).run()
+    server = Server(config(app, host, port), pool.stop if pool is not None else None)
+    server.run(sockets=[sock if sock is not None else listening_socket(host, port)])
