@@ -456,6 +456,26 @@ def test_unit_file_errors(tmp_path: Path) -> None:
     assert r.exit_code == 2 and "trail[1].volume = -3" in r.output
 
 
+def test_a_scenario_given_as_a_sale_unit_and_misspelt_unit_fields(tmp_path: Path) -> None:
+    """A scenario is told from a sale unit in one line; a misspelt field of a unit file
+    gets the unit's own names (it got the scenario's: "unknown field 'vehicle'; did you
+    mean 'vehicle'?")."""
+    r = invoke("unit", str(EXAMPLES / "cable_skidder.toml"))
+    assert r.exit_code == 2
+    lines = r.output.strip().splitlines()
+    assert lines[0].endswith("cable_skidder.toml: invalid sale unit (1 problem)")
+    assert lines[1].startswith("  - trail: required field is missing; this file is a scenario")
+    p = tmp_path / "typo.toml"
+    p.write_text('volum_unit = "mbf"\n[[trail]]\nscenario = "a.toml"\nvolume = 1\nnam = "x"\n')
+    out = invoke("unit", str(p)).output
+    assert "invalid sale unit (2 problems)" in out
+    assert (
+        "trail[1].nam: unknown field 'nam'; did you mean 'name'? "
+        "(allowed: inline, name, scenario, volume)"
+    ) in out
+    assert "did you mean 'volume_unit'? (allowed: title, trail, units, volume_unit)" in out
+
+
 # ------------------------------------------------------------------ comparisons
 def test_compare_marks_best(tmp_path: Path) -> None:
     names = sorted(n for n, m in load_catalogue().items() if m.kind == "rubber_tired_skidder")[:3]

@@ -125,13 +125,24 @@ class SaleUnitResult:
         }
 
 
+#: The refusal of a scenario file given where a sale unit file is expected.
+SCENARIO_GIVEN = (
+    "trail: required field is missing; this file is a scenario, not a sale unit: a sale "
+    'unit lists [[trail]] tables, each with scenario = "file.toml" or a [trail.inline] '
+    "scenario, and its volume (docs/commands.md); 'skidpc run' runs one scenario"
+)
+
+
 def load_unit(path: Path, presets: Any = None) -> tuple[SaleUnitFile, list[tuple[str, Any]]]:
     """Read a unit file and its trails' scenarios (validated); raise :class:`ScenarioError`."""
     raw = read_raw(path)
+    if isinstance(raw, dict) and "trail" not in raw and {"vehicle", "segment"} & raw.keys():
+        raise ScenarioError(str(path), [SCENARIO_GIVEN], what="sale unit")
     try:
         unit = SaleUnitFile.model_validate(raw)
     except ValidationError as exc:
-        raise ScenarioError(str(path), [describe_error(e, raw) for e in exc.errors()]) from None
+        problems = [describe_error(e, raw, SaleUnitFile) for e in exc.errors()]
+        raise ScenarioError(str(path), problems, what="sale unit") from None
     scenarios = []
     problems = []
     for i, t in enumerate(unit.trail, start=1):
@@ -151,7 +162,7 @@ def load_unit(path: Path, presets: Any = None) -> tuple[SaleUnitFile, list[tuple
         except ScenarioError as exc:
             problems += [f"{exc.source}: {p}" for p in exc.problems]
     if problems:
-        raise ScenarioError(str(path), problems)
+        raise ScenarioError(str(path), problems, what="sale unit")
     return unit, scenarios
 
 

@@ -9,7 +9,7 @@ from __future__ import annotations
 import math
 import re
 from collections.abc import Iterable, Mapping
-from typing import Any
+from typing import Any, get_args, get_origin
 
 from pydantic import BaseModel
 
@@ -75,8 +75,11 @@ class ScenarioError(Exception):
     is the number of problems found (give it when ``problems`` is already capped).
     """
 
-    def __init__(self, source: str, problems: list[str], count: int | None = None):
+    def __init__(
+        self, source: str, problems: list[str], count: int | None = None, what: str = "scenario"
+    ):
         self.source = source
+        self.what = what  # what the file is meant to be: "scenario", "sale unit"
         real = [p for p in problems if not _is_more_line(p)]
         self.count = len(real) if count is None else max(count, len(real))
         self.problems = capped([_clean_line(p) for p in real], self.count)
@@ -84,7 +87,7 @@ class ScenarioError(Exception):
 
     def report(self) -> str:
         lines = [
-            f"{self.source}: invalid scenario ({self.count} problem"
+            f"{self.source}: invalid {self.what} ({self.count} problem"
             f"{'s' if self.count != 1 else ''})"
         ]
         lines += [f"  - {p}" for p in self.problems]
@@ -149,9 +152,14 @@ def _lookup(data: Any, loc: tuple[int | str, ...]) -> tuple[bool, Any]:
     return True, data
 
 
-def _allowed_fields(raw: Mapping[str, Any], loc: tuple[int | str, ...]) -> list[str]:
-    """Field names allowed at the table holding ``loc[-1]``, for "did you mean"."""
+def _allowed_fields(
+    raw: Mapping[str, Any], loc: tuple[int | str, ...], root: type[BaseModel] | None = None
+) -> list[str]:
+    """Field names allowed at the table holding ``loc[-1]``, for "did you mean"; in a file
+    of another model than the scenario, ``root`` (its tables found through its fields)."""
     parent = tuple(str(p) for p in loc[:-1] if not isinstance(p, int))
+    if root is not None:
+        return sorted(_nested_model(root, parent).model_fields)
     kind = raw.get("vehicle", {}).get("kind") if isinstance(raw.get("vehicle"), Mapping) else None
     model: type[BaseModel] | None
     if parent == ("vehicle",):
@@ -182,7 +190,25 @@ def _validator_path(path: str, msg: str) -> str:
     return path
 
 
-def describe_error(err: Mapping[str, Any], raw: Mapping[str, Any]) -> str:
+def _nested_model(model: type[BaseModel], names: tuple[str, ...]) -> type[BaseModel]:
+    """The model of the table ``names`` below ``model`` (a field's model, or the model of
+    its list's items); ``model`` itself where a name holds no table of a model."""
+    for name in names:
+        field = model.model_fields.get(name)
+        inner = getattr(field, "annotation", None)
+        while get_origin(inner) is not None and not isinstance(inner, type):
+            inner = next((a for a in get_args(inner) if a is not type(None)), None)
+        if not (isinstance(inner, type) and issubclass(inner, BaseModel)):
+            return model
+        model = inner
+    return model
+
+
+def describe_error(
+    err: Mapping[str, Any], raw: Mapping[str, Any], model: type[BaseModel] | None = None
+) -> str:
+    """One line for one of pydantic's errors of ``raw``: the field's path, the value given
+    and what is allowed; ``model``: the file's model when it is not the scenario."""
     loc = _clean_loc(tuple(err["loc"]))
     path = format_path(loc)
     etype = err["type"]
@@ -192,7 +218,7 @@ def describe_error(err: Mapping[str, Any], raw: Mapping[str, Any]) -> str:
     if etype == "extra_forbidden":
         name = str(loc[-1])
         kind = raw["vehicle"].get("kind") if isinstance(raw.get("vehicle"), Mapping) else None
-        if loc[0] == "vehicle" and len(loc) == 2:
+        if model is None and loc[0] == "vehicle" and len(loc) == 2:
             if name == "bogie_tracks" and kind in VEHICLE_KINDS and kind not in BOGIE_KINDS:
                 return (
                     f"{path}: a {kind} has no bogie; [vehicle.bogie_tracks] is for a "
@@ -208,7 +234,7 @@ def describe_error(err: Mapping[str, Any], raw: Mapping[str, Any]) -> str:
                     f"{path}: '{name}' is a wheeled-machine field; a tracked_skidder does "
                     "not take it"
                 )
-        allowed = _allowed_fields(raw, loc)
+        allowed = _allowed_fields(raw, loc, model)
         import difflib  # here: only a refusal needs it
 
         near = difflib.get_close_matches(name, allowed, n=1, cutoff=0.6)
