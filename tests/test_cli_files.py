@@ -170,3 +170,36 @@ def test_a_british_table_name_asks_for_the_american_one(tmp_path: Path) -> None:
     assert r.exit_code == 2
     assert "vehicle.tyres: unknown table; did you mean 'tires'?" in r.output
     assert "distribution" not in r.output
+
+
+@pytest.mark.parametrize(
+    ("name", "said"),
+    [
+        (
+            "sale_unit/north_unit.toml",
+            "trail: this file is a sale unit, not a scenario; 'skidpc unit",
+        ),
+        ("plan/unit.geojson", "is GeoJSON, an input of skidpc plan, not a scenario"),
+        ("batch/variants.csv", "is a table (skidpc batch runs a table of variants"),
+        ("terrain/skid_trail.gpx", "is a GPS track (skidpc profile --gpx TRACK --into SCENARIO"),
+    ],
+)
+def test_a_file_of_another_command_is_named_as_such(name: str, said: str) -> None:
+    """A sale unit, GeoJSON, a batch table or a GPS track given to ``run``: one problem
+    that says what the file is and which command reads it (a sale unit got five lines of
+    missing and unknown fields)."""
+    for command in ("run", "validate"):
+        r = invoke(command, EXAMPLES / name)
+        assert r.exit_code == 2
+        lines = [ln for ln in r.output.splitlines() if ln.strip()]
+        assert lines[0].endswith("invalid scenario (1 problem)") and said in lines[1], lines
+
+
+def test_a_catalogue_machine_is_named_as_such() -> None:
+    from skidpc.catalogue import builtin_files
+
+    r = invoke("run", builtin_files()[0])
+    assert r.exit_code == 2
+    assert "catalogue: this file is a catalogue machine, not a scenario; a scenario names it" in (
+        r.output
+    )

@@ -58,11 +58,13 @@ def read_raw(path: Path) -> Any:
         raise ScenarioError(source, ["file not found"])
     if path.is_dir():
         raise ScenarioError(source, ["is a folder, not a scenario file"])
+    suffix = path.suffix.lower()
+    if suffix in OTHER_FILES:
+        raise ScenarioError(source, [f"is {OTHER_FILES[suffix]}, not a scenario (.toml or .json)"])
     try:
         text = path.read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as exc:
         raise ScenarioError(source, [f"cannot be read as UTF-8 text: {exc}"]) from None
-    suffix = path.suffix.lower()
     if suffix == ".json":
         return parse_text(text, "json", source)
     if suffix == ".toml":
@@ -108,11 +110,45 @@ def load_uncertain_file(
     """A scenario file's central scenario and its distributions (planning.md §1): each
     distribution replaced by its central value before validation, presets merged first."""
     raw = read_raw(Path(path))
+    other = other_file(raw)
+    if other is not None:
+        raise ScenarioError(str(path), [other])
     if preset_resolver is not None:
         raw = apply_preset(raw, preset_resolver, str(path))
     _unknown_tables(raw, str(path))
     raw, found = split_distributions(raw, str(path))
     return validate_scenario(raw, str(path)), found
+
+
+#: Files of skidpc's other commands, by suffix, as a scenario's refusal names them.
+OTHER_FILES = {
+    ".csv": "a table (skidpc batch runs a table of variants, skidpc calibrate a time study)",
+    ".parquet": "a table of variants (skidpc batch)",
+    ".xlsx": "a workbook (skidpc writes workbooks; it reads scenarios from TOML or JSON)",
+    ".gpx": "a GPS track (skidpc profile --gpx TRACK --into SCENARIO makes its segments)",
+    ".tif": "a raster (skidpc profile --dem, skidpc plan)",
+    ".tiff": "a raster (skidpc profile --dem, skidpc plan)",
+    ".geojson": "GeoJSON, an input of skidpc plan",
+}
+_GEOJSON_TYPES = {"FeatureCollection", "Feature", "Polygon", "MultiPolygon", "LineString"}
+
+
+def other_file(raw: Any) -> str | None:
+    """The refusal of a file of another of skidpc's commands (a sale unit, a catalogue
+    machine, GeoJSON) read as a scenario, or None."""
+    if not isinstance(raw, Mapping):
+        return None
+    keys = raw.keys()
+    if "trail" in keys and not {"vehicle", "operation", "segment"} & keys:
+        return "trail: this file is a sale unit, not a scenario; 'skidpc unit FILE' runs it"
+    if "catalogue" in keys and not {"operation", "segment"} & keys:
+        return (
+            "catalogue: this file is a catalogue machine, not a scenario; a scenario names "
+            'it with vehicle.preset = "NAME" (its folder given with --catalog)'
+        )
+    if raw.get("type") in _GEOJSON_TYPES and "vehicle" not in keys:
+        return "type: this file is GeoJSON, an input of skidpc plan, not a scenario"
+    return None
 
 
 #: British spellings of the scenario's names (and the name to write).
