@@ -218,3 +218,37 @@ def test_segments_convert_as_each_table_converts() -> None:
         list(map(type, s.values())) for s in slow
     ]
     assert fast[0]["distance"] == 3.0 / 0.3048 and fast[0]["slope"] is True
+
+
+SI_ROW_SCENARIOS = [
+    *(EXAMPLES / f"{k}.toml" for k in ("cable_skidder", "forwarder", "clambunk_skidder")),
+    EXAMPLES / "tracked_skidder.toml",
+    *sorted((ROOT / "tests" / "cases" / "ext").glob("*.toml")),  # braking, bogie tracks,
+]  # rigid logs, the traction models, the maximum-load search, a mobility error
+
+
+@pytest.mark.parametrize("path", SI_ROW_SCENARIOS, ids=lambda p: p.stem)
+def test_rows_made_in_si_are_the_us_rows_converted(path: Any) -> None:
+    """``skidpc.run(sc, "si")`` makes the segments' and rut rows in SI units from the
+    arrays (each column times its factor); the same numbers, bit for bit, as the US
+    result converted table by table (``in_units``), diagnostics and all."""
+    sc = skidpc.load(path)
+    us = run(sc, "us")
+    assert run(sc, "si").to_dict() == us.in_units("si").to_dict()
+    assert run(sc, "si").to_json() == us.in_units("si").to_json()
+
+
+def test_rows_that_overflow_in_the_output_units_are_nulled_there() -> None:
+    """The rows are checked in the units they are made in: a factor that overflows every
+    row (no real factor does) leaves nulls and a not_finite warning per segment."""
+    from skidpc.analysis import evaluate_scenario
+    from skidpc.analysis.pipeline import result_of
+    from skidpc.units import OUTPUT_UNITS
+
+    sc = skidpc.load(EXAMPLES / "cable_skidder.toml")
+    huge = {kind: 1e308 for kind in OUTPUT_UNITS}
+    result = result_of(evaluate_scenario(sc), factors=huge)
+    assert all(s.loaded.speed is None and s.distance is None for s in result.segments)
+    assert all(s.loaded.slip is not None for s in result.segments)  # no unit: unscaled
+    notes = [d.segment for d in result.diagnostics if d.code == "not_finite"]
+    assert notes[: len(sc.segment)] == list(range(1, len(sc.segment) + 1))

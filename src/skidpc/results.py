@@ -494,17 +494,19 @@ class RunResult(BaseModel):
             }
         )
 
-    def _in_units_in_place(self, system: UnitSystem) -> "RunResult":
+    def _in_units_in_place(self, system: UnitSystem, rows_converted: bool = False) -> "RunResult":
         """:meth:`in_units` of a result just made, that no one else holds: its segments'
         and rut rows' numbers are scaled where they are (0.2 s less for 10,000 segments
         than copying 40,000 tables); the result itself is unusable afterwards. The
-        analysis calls it on the US result it has just built (:func:`skidpc.run`)."""
+        analysis calls it on the US result it has just built (:func:`skidpc.run`).
+        ``rows_converted``: the rows were made in ``system`` already (``result_of`` with
+        its output factors), only the rest is converted."""
         if system == self.units:
             return self
         if self.units != "us":
             raise ValueError("results are converted from US units only")
         factors = output_factors(system)
-        for rows in (self.segments, self.rut or ()):
+        for rows in () if rows_converted else (self.segments, self.rut or ()):
             for row in rows:
                 row._convert_in_place(factors)
         return self.model_copy(

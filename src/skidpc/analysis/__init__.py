@@ -15,7 +15,7 @@ import numpy.typing as npt
 
 from ..models.rut import MAX_ROUND_TRIPS, rut_curve
 from ..plausibility import with_plausibility
-from ..results import RunResult
+from ..results import RunResult, output_factors
 from ..scenario import Scenario
 from ..units import UnitSystem, output_factor
 from .finite import curve_note, finite_result
@@ -35,38 +35,47 @@ def run(scenario: Scenario, units: UnitSystem | None = None) -> RunResult:
 
     With a ``[max_load]`` table the result carries the maximum load for the conditions
     (extensions.md C-3, :func:`.maxload.max_load`)."""
-    result = with_plausibility(_result(scenario.to_us(), evaluate_scenario(scenario)), scenario)
-    return _in_units(result, units or scenario.units)
+    system = units or scenario.units
+    result = _result(scenario.to_us(), evaluate_scenario(scenario), system=system)
+    return _in_units(with_plausibility(result, scenario), system)
 
 
 def _in_units(result: RunResult, system: UnitSystem) -> RunResult:
-    """A finite US result, just made, in ``system``: converted (where its numbers are:
-    nothing else holds them) and checked again (a conversion can overflow), or as it is
-    when ``system`` is US."""
-    converted = result._in_units_in_place(system)
-    return result if converted is result else finite_result(converted)
+    """A finite result of :func:`_result` for ``system``, just made, in ``system``: its
+    rows were made in ``system`` (and checked there: a conversion can overflow), the rest
+    is converted (where its numbers are: nothing else holds them) and checked again, or
+    the result as it is when ``system`` is US."""
+    converted = result._in_units_in_place(system, rows_converted=True)
+    return result if converted is result else finite_result(converted, rows_checked=True)
 
 
-def _result(us: Scenario, ev: Evaluation, rut_only: bool = False) -> RunResult:
+def _result(
+    us: Scenario, ev: Evaluation, rut_only: bool = False, system: UnitSystem = "us"
+) -> RunResult:
     """The typed result (US units) of a scenario's evaluation, with the maximum load when
     the scenario has a ``[max_load]`` table; ``rut_only``: without the segments' results
-    and the maximum load (:func:`rut_curves`)."""
-    result = result_of(ev, segments=not rut_only)
+    and the maximum load (:func:`rut_curves`). The rows of the segments and of the rut
+    table are made in ``system`` (:func:`_in_units` converts the rest)."""
+    factors = None if system == "us" else output_factors(system)
+    result = result_of(ev, segments=not rut_only, factors=factors)
     if us.wants_max_load and not rut_only:
         from .maxload import max_load
 
-        result = finite_result(result.model_copy(update={"max_load": max_load(us)}))
+        # the rows were checked by result_of: only the maximum load is new
+        found = result.model_copy(update={"max_load": max_load(us)})
+        result = finite_result(found, rows_checked=True)
     return result
 
 
 def pass_ruts(
-    scenario: Scenario, rut_only: bool = False
+    scenario: Scenario, rut_only: bool = False, system: UnitSystem = "us"
 ) -> tuple[RunResult, npt.NDArray[np.float64] | None]:
-    """The result (US units) and, when the rut analysis ran, the rut of each pass of a
-    round trip per segment [in], shape (segments, passes): wheeled, 4 or 6 wheel passes;
-    tracked, unloaded and loaded. ``rut_only``: as :func:`rut_curves`."""
+    """The result (US units; its rows in ``system``, see :func:`_result`) and, when the
+    rut analysis ran, the rut of each pass of a round trip per segment [in], shape
+    (segments, passes): wheeled, 4 or 6 wheel passes; tracked, unloaded and loaded.
+    ``rut_only``: as :func:`rut_curves`."""
     ev = evaluate_scenario(scenario)
-    result = _result(ev.values.scenario, ev, rut_only)
+    result = _result(ev.values.scenario, ev, rut_only, system)
     if result.rut is None:
         return result, None
     with np.errstate(all="ignore"):  # an overflow: null with not_finite (.finite)
@@ -94,7 +103,7 @@ def rut_curves(
     load of a ``[max_load]`` table: ``skidpc rut`` of 10,000 segments skips 40,000
     objects. Its ``not_finite`` warnings are then those of the rut and the summary."""
     system: UnitSystem = units or scenario.units
-    result, ruts = pass_ruts(scenario, rut_only)
+    result, ruts = pass_ruts(scenario, rut_only, system)
     result = _in_units(with_plausibility(result, scenario), system)
     if ruts is None:
         return RutCurves(result, None, None)

@@ -123,11 +123,12 @@ def all_finite(objs: list[Any]) -> bool:
     return True
 
 
-def finite_result(result: RunResult) -> RunResult:
+def finite_result(result: RunResult, rows_checked: bool = False) -> RunResult:
     """``result`` with every non-finite number null and a ``not_finite`` warning for each
-    segment (and for the summary, the rut table, the maximum load) that had one."""
-    segments_ok = all_finite(result.segments)
-    rut_ok = result.rut is None or all_finite(result.rut)
+    segment (and for the summary, the rut table, the maximum load) that had one;
+    ``rows_checked``: the segments' and the rut table's rows are known finite."""
+    segments_ok = rows_checked or all_finite(result.segments)
+    rut_ok = rows_checked or result.rut is None or all_finite(result.rut)
     if segments_ok and rut_ok and result.summary is None and result.max_load is None:
         return result
     notes: list[Diagnostic] = []

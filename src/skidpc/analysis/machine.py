@@ -7,7 +7,7 @@ the pipeline.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import fields, is_dataclass
 from typing import Any, Protocol
 
@@ -47,10 +47,11 @@ class MachineModel(Protocol):
         """The loaded and unloaded results of segment ``j`` of variant ``v``."""
 
     def direction_rows(
-        self, segments: Any, v: int, count: int
+        self, segments: Any, v: int, count: int, factors: Factors = None
     ) -> tuple[Sequence[Direction], Sequence[Direction]]:
         """:meth:`directions` of the first ``count`` segments of variant ``v``: the loaded
-        ones, then the unloaded ones (built column by column)."""
+        ones, then the unloaded ones (built column by column; with ``factors``, the output
+        factors of a unit system, each quantity in that system)."""
 
     def error(self, segments: Any, values: ScenarioValues, v: int, j: int) -> Diagnostic:
         """The diagnostic of the first failing check of segment ``j`` of variant ``v``."""
@@ -66,10 +67,24 @@ class MachineModel(Protocol):
         the axle loads of both directions and ``stopping_short`` (C-3 limits)."""
 
 
-def column(values: Any, v: int, count: int) -> list[float]:
+#: The output factors of a unit system by result kind (:func:`skidpc.results.output_factors`),
+#: or None for US units.
+Factors = Mapping[str, float] | None
+
+
+def column(values: Any, v: int, count: int, factor: float = 1.0) -> list[float]:
     """The first ``count`` segments of variant ``v`` of a ``(V, S)`` array as Python
-    floats (as ``float(values[v, j])`` of each)."""
-    return list(np.asarray(values[v, :count], dtype=float).tolist())
+    floats (as ``float(values[v, j])`` of each), times ``factor`` (an output factor:
+    the same product as the Python float's, each element rounded once)."""
+    a = np.asarray(values[v, :count], dtype=float)
+    return list((a * factor if factor != 1.0 else a).tolist())
+
+
+def unit_factor(table: type[Any], name: str, factors: Factors) -> float:
+    """The factor of field ``name`` of result table ``table`` (its ``UNITS`` kind) in
+    ``factors``; 1 for US units or a field without a unit."""
+    kind = table.UNITS.get(name)
+    return 1.0 if factors is None or kind is None else factors[kind]
 
 
 def limit_names(codes: Any, v: int, count: int) -> list[str]:

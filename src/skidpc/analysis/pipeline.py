@@ -28,7 +28,7 @@ from ..results import (
 from ..scenario import Scenario
 from . import diagnostics as diag
 from .finite import cost_notes, finite_result, finite_summary
-from .machine import MachineModel, column
+from .machine import Factors, MachineModel, column, unit_factor
 from .values import ScenarioValues, require_us
 
 FloatArray = npt.NDArray[np.float64]
@@ -177,27 +177,35 @@ def _opt(v: float) -> float | None:
     return None if np.isnan(v) else float(v)
 
 
-def _profile(ev: Evaluation, name: str, v: int) -> list[Any]:
-    """Segment field ``name`` of variant ``v``, as Python values."""
+def _profile(ev: Evaluation, name: str, v: int, factor: float = 1.0) -> list[Any]:
+    """Segment field ``name`` of variant ``v``, as Python values (times ``factor``)."""
     values = ev.values.segment(name)
-    return list((values if values.ndim == 1 else values[v]).tolist())
+    values = values if values.ndim == 1 else values[v]
+    return list((values * factor if factor != 1.0 else values).tolist())
 
 
-def _segment_results(ev: Evaluation, v: int, count: int) -> list[SegmentResult]:
-    """The first ``count`` segments of variant ``v``, built column by column."""
+def _segment_results(
+    ev: Evaluation, v: int, count: int, factors: Factors = None
+) -> list[SegmentResult]:
+    """The first ``count`` segments of variant ``v``, built column by column (in the unit
+    system of ``factors``, US when None)."""
     r = ev.segments
-    distance, slope = _profile(ev, "distance", v), _profile(ev, "slope", v)
-    cone = _profile(ev, "cone_index", v)
-    normal = [None if x != x else x for x in column(r.log_normal_force, v, count)]
-    winch = [None if x != x else x for x in column(r.winch_tension, v, count)]
-    loaded, unloaded = ev.model.direction_rows(r, v, count)
+
+    def scale(name: str) -> float:
+        return unit_factor(SegmentResult, name, factors)
+
+    distance, slope = _profile(ev, "distance", v, scale("distance")), _profile(ev, "slope", v)
+    cone = _profile(ev, "cone_index", v, scale("cone_index"))
+    normal = column(r.log_normal_force, v, count, scale("log_normal_force"))
+    winch = column(r.winch_tension, v, count, scale("winch_tension"))
+    loaded, unloaded = ev.model.direction_rows(r, v, count, factors)
     rows = zip(
         distance,
         slope,
         cone,
-        normal,
-        column(r.log_tangential_force, v, count),
-        winch,
+        [None if x != x else x for x in normal],
+        column(r.log_tangential_force, v, count, scale("log_tangential_force")),
+        [None if x != x else x for x in winch],
         loaded,
         unloaded,
         strict=False,  # the profile has every segment, the results the first ``count``
@@ -257,15 +265,20 @@ def summary_of(ev: Evaluation, v: int = 0) -> Summary | None:
         return finite_summary(_summary(ev, v))
 
 
-def result_of(ev: Evaluation, v: int = 0, segments: bool = True) -> RunResult:
+def result_of(
+    ev: Evaluation, v: int = 0, segments: bool = True, factors: Factors = None
+) -> RunResult:
     """Variant ``v`` of an evaluation as the typed result (US units): :func:`_result_of`
     with every number finite, or null with a ``not_finite`` warning (:mod:`.finite`);
-    ``segments=False``: without the segments' results (an empty list)."""
+    ``segments=False``: without the segments' results (an empty list). With ``factors``
+    (the output factors of a unit system) the rows of the segments and of the rut table
+    are made in that system, the rest left in US units, for
+    :meth:`RunResult._in_units_in_place` with ``rows_converted`` (:func:`skidpc.run`)."""
     with np.errstate(all="ignore"):
-        return finite_result(_result_of(ev, v, segments))
+        return finite_result(_result_of(ev, v, segments, factors))
 
 
-def _result_of(ev: Evaluation, v: int, segments: bool = True) -> RunResult:
+def _result_of(ev: Evaluation, v: int, segments: bool = True, factors: Factors = None) -> RunResult:
     """Variant ``v`` of an evaluation as the typed result (US units).
 
     A mobility error stops everything: no summary, no rut. Otherwise the production
@@ -279,11 +292,11 @@ def _result_of(ev: Evaluation, v: int, segments: bool = True) -> RunResult:
     common: dict[str, Any] = {"units": "us", "vehicle_kind": sc.kind, "title": sc.title}
     if first >= 0:
         error = ev.model.error(ev.segments, ev.values, v, first)
-        done = _segment_results(ev, v, first) if segments else []
+        done = _segment_results(ev, v, first, factors) if segments else []
         return RunResult(
             **common, segments=done, ok=False, summary=None, rut=None, diagnostics=[error]
         )
-    common["segments"] = _segment_results(ev, v, S) if segments else []
+    common["segments"] = _segment_results(ev, v, S, factors) if segments else []
     summary = _summary(ev, v)
     notes = ev.model.warnings(ev.values, ev.segments, v)  # the extensions' warnings
     op = sc.operation
@@ -309,6 +322,7 @@ def _result_of(ev: Evaluation, v: int, segments: bool = True) -> RunResult:
     warnings = notes + ranges
     warnings += ev.model.rut_warnings(ev.values, S)
     warnings += _required_trips_warnings(ev, v)
+    depth_factor = unit_factor(RutResult, "end_rut_depth", factors)
     passes = [int(n) for n in np.asarray(ev.rut.passes[v, :S]).tolist()]
     exceeds = [bool(x) for x in np.asarray(ev.rut.exceeds_limit[v, :S]).tolist()]
     table = [
@@ -317,7 +331,8 @@ def _result_of(ev: Evaluation, v: int, segments: bool = True) -> RunResult:
             {"index": j, "passes": n, "passes_exceed_limit": x, "end_rut_depth": depth},
         )
         for j, (n, x, depth) in enumerate(
-            zip(passes, exceeds, column(ev.rut.end_depth, v, S), strict=True), start=1
+            zip(passes, exceeds, column(ev.rut.end_depth, v, S, depth_factor), strict=True),
+            start=1,
         )
     ]
     return RunResult(**common, ok=True, summary=summary, rut=table, diagnostics=warnings)

@@ -10,6 +10,7 @@ in the seed's US units (values are converted only to quote them in SI messages).
 from __future__ import annotations
 
 from dataclasses import dataclass, fields, replace
+from itertools import repeat
 from typing import Any
 
 import numpy as np
@@ -23,7 +24,7 @@ from ..models.speed_limits import SPEED_LIMITS
 from ..results import Diagnostic, LimitedTrackedDirection, TrackedDirection, built
 from ..scenario import Scenario
 from .diagnostics import Direction
-from .machine import ArrayModel, alike_rows, column, first_row, limit_names
+from .machine import ArrayModel, Factors, alike_rows, column, first_row, limit_names, unit_factor
 from .tracked_checks import CHECKS, LIFTS_OFF, SUGGESTIONS
 from .values import LoadAndProfile, ScenarioValues, require_us
 
@@ -568,13 +569,15 @@ class TrackedModel(ArrayModel):
         return direction(r.loaded, r.loaded_limit), direction(r.unloaded, r.unloaded_limit)
 
     def direction_rows(
-        self, r: TrackedSegments, v: int, count: int
+        self, r: TrackedSegments, v: int, count: int, factors: Factors = None
     ) -> tuple[list[TrackedDirection], list[TrackedDirection]]:
-        """:meth:`directions` of the first ``count`` segments, column by column."""
+        """:meth:`directions` of the first ``count`` segments, column by column (in the
+        unit system of ``factors``, US when None)."""
 
         def side(d: TrackedDirectionArrays, limits: FloatArray | None) -> list[TrackedDirection]:
             arrays = (d.speed, d.slip, d.resultant_location, d.contact_length, d.max_pressure)
-            rows = zip(*(column(a, v, count) for a in arrays), strict=True)
+            scale = [unit_factor(TrackedDirection, n, factors) for n in _DIRECTION_FIELDS]
+            rows = zip(*map(column, arrays, repeat(v), repeat(count), scale), strict=True)
             base = [dict(zip(_DIRECTION_FIELDS, row, strict=True)) for row in rows]
             if limits is None:
                 return [built(TrackedDirection, f) for f in base]

@@ -30,7 +30,7 @@ from ..results import (
 from ..scenario import Scenario
 from . import wheeled_warnings as notes
 from .braking import BRAKED_CODES, Braking
-from .machine import ArrayModel, column, limit_names
+from .machine import ArrayModel, Factors, column, limit_names, unit_factor
 from .values import ScenarioValues, require_us
 from .wheeled_checks import CHECKS
 from .wheeled_core import WheeledInputs, WheeledSegments, wheeled_segments
@@ -240,30 +240,36 @@ class WheeledModel(ArrayModel):
         return loaded, unloaded
 
     def direction_rows(
-        self, r: WheeledSegments, v: int, count: int
+        self, r: WheeledSegments, v: int, count: int, factors: Factors = None
     ) -> tuple[list[WheeledDirection], list[WheeledDirection]]:
-        """:meth:`directions` of the first ``count`` segments, column by column."""
-        front_stress = column(r.contact_stress_front, v, count)
+        """:meth:`directions` of the first ``count`` segments, column by column (in the
+        unit system of ``factors``, US when None)."""
+
+        def col(values: FloatArray, name: str) -> list[float]:
+            return column(values, v, count, unit_factor(BrakedWheeledDirection, name, factors))
+
+        front_stress = col(r.contact_stress_front, "contact_stress_front")
+        names = ("speed", "slip", "front_load", "rear_load", "contact_stress_rear")
 
         def side(
             arrays: tuple[FloatArray, ...], braking: Braking | None, limits: FloatArray | None
         ) -> list[WheeledDirection]:
-            speed, slip, front, rear, stress = (column(a, v, count) for a in arrays)
+            speed, slip, front, rear, stress = map(col, arrays, names)
             rows = zip(speed, slip, front, rear, front_stress, stress, strict=True)
             base = [dict(zip(_DIRECTION_FIELDS, row, strict=True)) for row in rows]
             if limits is None:
                 return [built(WheeledDirection, d) for d in base]
-            names = limit_names(limits, v, count)
+            limit = limit_names(limits, v, count)
             if braking is None:
-                for d, name in zip(base, names, strict=True):
+                for d, name in zip(base, limit, strict=True):
                     d["speed_limit"] = name
                 return [built(LimitedWheeledDirection, d) for d in base]
             braked = zip(
-                names,
-                column(braking.deceleration, v, count),
-                column(braking.stopping_speed, v, count),
-                column(braking.capacity_speed, v, count),
-                column(braking.free_rolling_force, v, count),
+                limit,
+                col(braking.deceleration, "braking_deceleration"),
+                col(braking.stopping_speed, "stopping_speed"),
+                col(braking.capacity_speed, "brake_capacity_speed"),
+                col(braking.free_rolling_force, "free_rolling_force"),
                 strict=True,
             )
             for d, (name, deceleration, stopping, cap, free) in zip(base, braked, strict=True):
