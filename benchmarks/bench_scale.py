@@ -116,13 +116,14 @@ def child(args: list[str]) -> None:
 
     from skidpc import _memory
     from skidpc._console import young_threshold
-    from skidpc.cli import build_app
+    from skidpc.cli import build_app, skip_plugin_discovery
 
     threshold = young_threshold(args)
     if threshold is not None:
         gc.set_threshold(threshold, *gc.get_threshold()[1:])
         _memory.allow()
     os.environ.setdefault("PYDANTIC_DISABLE_PLUGINS", "__all__")
+    skip_plugin_discovery()
     app = build_app([args[0]])
     runner = CliRunner()
     start = time.perf_counter()
