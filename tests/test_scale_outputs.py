@@ -422,6 +422,38 @@ _TOKENS = [
     "false",
     "12345678901234567890",
     "0.1e-2",
+    # what the JSON reader would take and TOML does not, or reads otherwise
+    "Infinity",
+    "-Infinity",
+    "NaN",
+    "null",
+    '"a\\/b"',
+    '"del\x7f"',
+    '"tab\there"',
+    '"o\'clock"',
+    '"a # b"',
+    '"[[segment]]"',
+    '"x = y"',
+]
+#: Lines a table-form segment list may hold in place of one of its lines.
+_ODD_LINES = [
+    "a.b = 1",
+    '"distance" = 1',
+    "  distance = 1",
+    "distance  = 1",
+    "distance=1",
+    "distance =1",
+    "= 1",
+    " = 1",
+    "distance = 1 = 2",
+    "[[segment]] ",
+    " [[segment]]",
+    "[[ segment ]]",
+    "[[segment]]#c",
+    "[[segment]]",
+    "distance = [1, 2]",
+    "distance = { a = 1 }",
+    "\t",
 ]
 
 
@@ -450,15 +482,20 @@ def test_the_quick_toml_reader_reads_what_tomllib_reads(
     assert len(base) >= fast_toml.MIN_LENGTH
     read = fast_toml._inline if inline else fast_toml._tables
     assert read(base.split("\n")) is not None  # the quick way
+    if not inline:  # at once, by the JSON reader, strings and all
+        lines = base.split("\n")
+        start = lines.index("[[segment]]")
+        end = len(lines) if not after else start + lines[start:].index("[model]")
+        assert fast_toml._json_tables(lines[start:end]) is not None
     assert fast_toml.loads(base) == tomllib.loads(base)
     assert list(fast_toml.loads(base)) == list(tomllib.loads(base))
     rng = random.Random(24)
     lines = base.split("\n")
-    for _ in range(250):
+    for _ in range(400):
         mutated = list(lines)
         k = rng.randrange(len(mutated))
         line = mutated[k]
-        choice = rng.randrange(7)
+        choice = rng.randrange(8)
         if choice == 0 and "=" in line:
             key, _, value = line.partition("=")
             first = value.split(",")[0]
@@ -477,8 +514,10 @@ def test_the_quick_toml_reader_reads_what_tomllib_reads(
                     ["[max_load]", "max_slip = 0.5", "[[segment]]", "]", "[segment.x]", "units = 1"]
                 )
             )
-        else:
+        elif choice == 6:
             mutated[k] = line.replace("segment", "segments", 1)
+        else:
+            mutated[k] = rng.choice(_ODD_LINES)
         text = "\n".join(mutated)
         try:
             expected: Any = tomllib.loads(text)

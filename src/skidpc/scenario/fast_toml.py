@@ -111,11 +111,80 @@ def _tables(lines: list[str]) -> Found | None:
     start = next((i for i, line in enumerate(lines) if _HEADER.fullmatch(line)), None)
     if start is None:
         return None
+    end = next(
+        (
+            i
+            for i in range(start + 1, len(lines))
+            if "[" in lines[i] and _OTHER_HEADER.match(lines[i]) and not _HEADER.fullmatch(lines[i])
+        ),
+        len(lines),
+    )
+    block = lines[start:end]
+    segments = _json_tables(block)
+    if segments is None:
+        segments = _tables_line_by_line(block)
+    if segments is None:
+        return None
+    if end == len(lines):
+        return lines[:start], segments, None
+    keys = len(tomllib.loads("\n".join(lines[:start])))
+    return lines[:start] + lines[end:], segments, keys
+
+
+_SEGMENT = "[[segment]]"
+
+
+def _json_tables(block: list[str]) -> list[dict[str, Any]] | None:
+    """The ``[[segment]]`` tables of ``block`` read by the JSON reader at once, when each
+    is the header alone on its line and lines ``key = value`` (one space each side):
+    ``"key":value`` members of JSON objects. None, for the line-by-line reader, when
+    anything else is there (a comment, another spelling, a tab, a backslash, DEL, a list
+    or a table, ``null``, JSON's ``NaN`` or ``Infinity``, a key that is not a bare TOML
+    key or given twice). What remains is read alike by both: a JSON number is a TOML
+    number of the same value and type, a JSON string without escapes or control
+    characters a TOML basic string, ``true`` and ``false`` the same."""
+    body = [line for line in block if line]
+    headers = body.count(_SEGMENT)
+    if not headers or body[0] != _SEGMENT or len(body) == headers:
+        return None
+    text = "\n".join(body)
+    pairs = len(body) - headers
+    if (
+        text.count(" = ") != pairs
+        or text.count("[") != 2 * headers
+        or text.count("]") != 2 * headers
+        or any(c in text for c in ("\\", "\t", "\x7f", "{", "}"))
+    ):
+        return None
+    inside = text[len(_SEGMENT) + 1 :]
+    members = inside.replace(" = ", '":').replace(f"\n{_SEGMENT}\n", '},{"').replace("\n", ',"')
+    try:
+        tables = json.loads('[{"' + members + "}]", parse_constant=_no_constant)
+    except (ValueError, RecursionError):
+        return None
+    if len(tables) != headers or sum(map(len, tables)) != pairs:
+        return None  # an empty table, a key given twice: the line-by-line reader's
+    if not all(_BARE_KEY.fullmatch(k) for k in set().union(*tables)):
+        return None
+    if not all(type(v) in _PLAIN for table in tables for v in table.values()):
+        return None  # null, a list, a table
+    return tables
+
+
+_BARE_KEY = re.compile(_KEY)
+_PLAIN = frozenset((int, float, str, bool))
+
+
+def _no_constant(name: str) -> Any:
+    raise ValueError(f"{name} is not a TOML value")
+
+
+def _tables_line_by_line(block: list[str]) -> list[dict[str, Any]] | None:
+    """The ``[[segment]]`` tables of ``block`` (its first line the header), each line a
+    plain ``key = value`` of :data:`_LINE`, a header or blank; None otherwise."""
     segments: list[dict[str, Any]] = []
     pairs: list[tuple[str, str]] = []
-    end = len(lines)
-    for i in range(start + 1, len(lines)):
-        line = lines[i]
+    for line in block[1:]:
         match = _LINE.fullmatch(line)
         if match is not None:
             pairs.append((match[1], match[2]))
@@ -124,18 +193,12 @@ def _tables(lines: list[str]) -> Found | None:
                 return None
             segments.append(table)
             pairs = []
-        elif _OTHER_HEADER.match(line):  # another table: the segments end here
-            end = i
-            break
         elif not _BLANK.fullmatch(line):
             return None
     if (table := _table(pairs)) is None:
         return None
     segments.append(table)
-    if end == len(lines):
-        return lines[:start], segments, None
-    keys = len(tomllib.loads("\n".join(lines[:start])))
-    return lines[:start] + lines[end:], segments, keys
+    return segments
 
 
 def _inline(lines: list[str]) -> Found | None:
