@@ -405,3 +405,17 @@ def test_observation_error_is_a_value_error(skidder: skidpc.Scenario) -> None:
     with pytest.raises(ObservationError, match=r"observations, row 1, column direction"):
         skidpc.calibrate(skidder, [{"distance": 100, "slope": 5, "direction": "up", "time": 30}])
     assert issubclass(ObservationError, ValueError)
+
+
+def test_a_semicolon_csv_with_decimal_commas_reads_as_the_point_csv(
+    tmp_path: Path, skidder: skidpc.Scenario, legs: pd.DataFrame
+) -> None:
+    """A spreadsheet's European export (``;`` between cells, ``237,7`` for 237.7): the
+    same estimates as the comma-separated file with decimal points."""
+    points, commas = tmp_path / "points.csv", tmp_path / "commas.csv"
+    legs.to_csv(points, index=False)
+    legs.to_csv(commas, index=False, sep=";", decimal=",")
+    assert "," in commas.read_text().splitlines()[1]  # decimal commas written
+    assert estimates(skidpc.calibrate(skidder, commas)) == estimates(
+        skidpc.calibrate(skidder, points)
+    )

@@ -101,8 +101,14 @@ def _read_csv(path: Path) -> tuple[str, list[str], list[tuple[int, list[Any]]]]:
         header, *body = list(reader)
     except csv.Error as exc:
         raise ObservationError(f"{name}, row {reader.line_num - 1}: not CSV ({exc})") from None
+    if delimiter == ";":  # a spreadsheet's export with decimal commas: 237,7 is 237.7
+        body = [[_DECIMAL_COMMA.sub(r"\1.\2", cell) for cell in row] for row in body]
     # a blank line is counted, as a spreadsheet numbers it
     return name, header, [(i, c) for i, c in enumerate(body, start=1) if any(x.strip() for x in c)]
+
+
+#: A number written with a decimal comma, alone in its cell (``-16,3``).
+_DECIMAL_COMMA = re.compile(r"^(\s*[+-]?\d+),(\d+\s*)$")
 
 
 def _read_table(source: Any) -> tuple[str, list[str], list[tuple[int, list[Any]]]]:
