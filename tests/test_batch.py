@@ -381,3 +381,19 @@ def test_dask_local_cluster_equals_in_process(deadline: None, tmp_path: Path) ->
     assert sum(done) == n and len(done) > 2
     assert (~here["ok"]).any() and here["ok"].any()
     assert 0 < here["mc.failure_probability"].mean() < 1
+
+
+def test_a_semicolon_table_with_decimal_commas_reads_as_the_point_table(tmp_path: Path) -> None:
+    """A spreadsheet's European export (``;`` between cells, ``-12,5`` for -12.5): the
+    same table, and the same results, as the comma-separated file with points."""
+    from skidpc.batch.files import read_table
+
+    table = pd.DataFrame(
+        {"operation.turn_weight": [6000.5, 8000.25], "segment[*].slope": [-12.5, 3.75]}
+    )
+    points, commas = tmp_path / "points.csv", tmp_path / "commas.csv"
+    table.to_csv(points, index=False)
+    table.to_csv(commas, index=False, sep=";", decimal=",")
+    assert "-12,5" in commas.read_text()
+    pd.testing.assert_frame_equal(read_table(commas), read_table(points))
+    pd.testing.assert_frame_equal(read_table(commas), table)

@@ -33,7 +33,7 @@ def read_table(path: str | Path) -> pd.DataFrame:
         raise TableError([f"{path}: give a .csv or .parquet table"])
     try:
         if suffix == ".csv":
-            table = pd.read_csv(path, skipinitialspace=True)
+            table = pd.read_csv(path, skipinitialspace=True, **_csv_dialect(path))
         else:
             table = pd.read_parquet(path)
     except FileNotFoundError:
@@ -43,6 +43,14 @@ def read_table(path: str | Path) -> pd.DataFrame:
     if table.empty:
         raise TableError([f"{path}: the table has no rows"])
     return table
+
+
+def _csv_dialect(path: Path) -> dict[str, str]:
+    """Semicolons between cells and decimal commas when the header has more semicolons
+    than commas (a spreadsheet's export in a decimal-comma locale), else pandas' own."""
+    with path.open(encoding="utf-8-sig", errors="replace") as handle:
+        header = handle.readline()
+    return {"sep": ";", "decimal": ","} if header.count(";") > header.count(",") else {}
 
 
 def write_table(frame: pd.DataFrame, path: Path) -> None:
