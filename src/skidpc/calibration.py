@@ -21,6 +21,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import numpy.typing as npt
 
+from .csv_dialect import decimal_points, semicolons
 from .scenario import Scenario, ScenarioError
 from .scenario.extensions import SURFACES
 from .units import INPUT_UNITS, UnitSystem, input_from_us
@@ -94,21 +95,15 @@ def _read_csv(path: Path) -> tuple[str, list[str], list[tuple[int, list[Any]]]]:
     )  # fmt: skip
     if problem:
         raise ObservationError(f"{name}: {problem}")
-    first = text.splitlines()[0]
-    delimiter = ";" if first.count(";") > first.count(",") else ","
+    delimiter = ";" if semicolons(text.splitlines()[0]) else ","
     reader = csv.reader(io.StringIO(text), delimiter=delimiter, strict=True)
     try:
         header, *body = list(reader)
     except csv.Error as exc:
         raise ObservationError(f"{name}, row {reader.line_num - 1}: not CSV ({exc})") from None
-    if delimiter == ";":  # a spreadsheet's export with decimal commas: 237,7 is 237.7
-        body = [[_DECIMAL_COMMA.sub(r"\1.\2", cell) for cell in row] for row in body]
+    body = decimal_points(body) if delimiter == ";" else body  # a spreadsheet's: 237,7
     # a blank line is counted, as a spreadsheet numbers it
     return name, header, [(i, c) for i, c in enumerate(body, start=1) if any(x.strip() for x in c)]
-
-
-#: A number written with a decimal comma, alone in its cell (``-16,3``).
-_DECIMAL_COMMA = re.compile(r"^(\s*[+-]?\d+),(\d+\s*)$")
 
 
 def _read_table(source: Any) -> tuple[str, list[str], list[tuple[int, list[Any]]]]:

@@ -80,6 +80,13 @@ def column(values: Any, v: int, count: int, factor: float = 1.0) -> list[float]:
     return list((a * factor if factor != 1.0 else a).tolist())
 
 
+def columns(table: type[Any], arrays: Sequence[Any], v: int, count: int, factors: Factors) -> Any:
+    """:func:`column` of each of ``arrays``, the fields of result table ``table`` in their
+    order, each in the unit system of ``factors`` (US when None)."""
+    scale = [unit_factor(table, n, factors) for n in list(table.model_fields)[: len(arrays)]]
+    return [column(a, v, count, f) for a, f in zip(arrays, scale, strict=True)]
+
+
 def unit_factor(table: type[Any], name: str, factors: Factors) -> float:
     """The factor of field ``name`` of result table ``table`` (its ``UNITS`` kind) in
     ``factors``; 1 for US units or a field without a unit."""

@@ -10,7 +10,6 @@ in the seed's US units (values are converted only to quote them in SI messages).
 from __future__ import annotations
 
 from dataclasses import dataclass, fields, replace
-from itertools import repeat
 from typing import Any
 
 import numpy as np
@@ -24,7 +23,7 @@ from ..models.speed_limits import SPEED_LIMITS
 from ..results import Diagnostic, LimitedTrackedDirection, TrackedDirection, built
 from ..scenario import Scenario
 from .diagnostics import Direction
-from .machine import ArrayModel, Factors, alike_rows, column, first_row, limit_names, unit_factor
+from .machine import ArrayModel, Factors, alike_rows, columns, first_row, limit_names
 from .tracked_checks import CHECKS, LIFTS_OFF, SUGGESTIONS
 from .values import LoadAndProfile, ScenarioValues, require_us
 
@@ -571,13 +570,11 @@ class TrackedModel(ArrayModel):
     def direction_rows(
         self, r: TrackedSegments, v: int, count: int, factors: Factors = None
     ) -> tuple[list[TrackedDirection], list[TrackedDirection]]:
-        """:meth:`directions` of the first ``count`` segments, column by column (in the
-        unit system of ``factors``, US when None)."""
+        """:meth:`directions` of the first ``count`` segments, column by column, in ``factors``."""
 
         def side(d: TrackedDirectionArrays, limits: FloatArray | None) -> list[TrackedDirection]:
             arrays = (d.speed, d.slip, d.resultant_location, d.contact_length, d.max_pressure)
-            scale = [unit_factor(TrackedDirection, n, factors) for n in _DIRECTION_FIELDS]
-            rows = zip(*map(column, arrays, repeat(v), repeat(count), scale), strict=True)
+            rows = zip(*columns(TrackedDirection, arrays, v, count, factors), strict=True)
             base = [dict(zip(_DIRECTION_FIELDS, row, strict=True)) for row in rows]
             if limits is None:
                 return [built(TrackedDirection, f) for f in base]

@@ -48,9 +48,11 @@ def read_table(path: str | Path) -> pd.DataFrame:
 def _csv_dialect(path: Path) -> dict[str, str]:
     """Semicolons between cells and decimal commas when the header has more semicolons
     than commas (a spreadsheet's export in a decimal-comma locale), else pandas' own."""
+    from ..csv_dialect import semicolons
+
     with path.open(encoding="utf-8-sig", errors="replace") as handle:
         header = handle.readline()
-    return {"sep": ";", "decimal": ","} if header.count(";") > header.count(",") else {}
+    return {"sep": ";", "decimal": ","} if semicolons(header) else {}
 
 
 def write_table(frame: pd.DataFrame, path: Path) -> None:
