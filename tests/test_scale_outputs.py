@@ -218,6 +218,32 @@ def test_a_wide_grid_is_printed_in_blocks_of_segments() -> None:
     assert len(winch) == len(heads) and "4,650" in winch[0]
 
 
+@pytest.mark.parametrize("segments", [12, 40])
+def test_a_grid_too_wide_for_its_console_is_printed_in_blocks_not_squeezed(
+    segments: int,
+) -> None:
+    """A trail of a few dozen segments (a GPX profile cut every 50 ft) on a console too
+    narrow for its grid: blocks of as many segments as fit, each what rich prints for
+    those columns, no cell cut short; rich squeezed every column to 4 characters
+    ("5…"). The 12-segment grid fits 200 columns and is rich's whole table."""
+    sc = _long("cable_skidder", segments)
+    result = skidpc.run(sc)
+    text = _text(render(result, "x.toml"))
+    lines = text.splitlines()
+    assert max(len(line) for line in lines) <= 200 and "…" not in text
+    heads = [line for line in lines if line.startswith("┃ Quantity") and "Seg" in line]
+    shown = [c.strip() for h in heads for c in h.split("┃")[3:-1]]
+    assert shown == [f"Seg {i}" for i in range(1, segments + 1)]
+    grid = [p for p in render(result, "x.toml").renderables if isinstance(p, TextTable)][0]
+    per = len(heads[0].split("┃")[3:-1])
+    first = _text(grid.rich_table(0, per, title=False)).splitlines()
+    assert first == lines[2 : 2 + len(first)]
+    if segments == 12:
+        assert len(heads) == 1 and _text(grid.rich_table()) in text
+    else:
+        assert len(heads) == math.ceil(segments / per) > 1
+
+
 @pytest.mark.parametrize("kind", KINDS)
 def test_a_long_trail_gives_the_short_trails_rows(kind: str) -> None:
     """3,000 segments (the example's repeated): every row of the result JSON, both unit

@@ -149,18 +149,14 @@ def _scalar(value: Any, allow_nan: bool) -> str:
 #: its columns fit the width at their natural widths (the same text as rich's, which
 #: takes some 0.1 ms a cell); smaller tables go through rich.
 FAST_CELLS = 2_000
-#: A table of more data columns than this that does not fit the width is printed in
-#: blocks of as many data columns as fit, each block with the key columns (rich would
-#: squeeze thousands of columns into the width, one character each).
-PAGE_COLUMNS = 50
 
 
 class TextTable:
     """A table of plain-text cells (no markup) printed as rich prints a ``Table`` with a
     left-justified title: through rich when it is small, else by a plain writer that gives
-    the same text when the columns fit the width, in blocks of data columns when they do
-    not (:data:`FAST_CELLS`, :data:`PAGE_COLUMNS`). ``key_columns`` leading columns name
-    the rows (repeated in every block); the others are the data."""
+    the same text (:data:`FAST_CELLS`). A table wider than the console is printed in
+    blocks of as many data columns as fit, each block with the ``key_columns`` leading
+    columns that name the rows (rich would squeeze every column to a few characters)."""
 
     def __init__(
         self,
@@ -184,7 +180,9 @@ class TextTable:
 
     def rich_table(self, first: int = 0, stop: int | None = None, title: bool = True) -> Table:
         """The rich ``Table`` of the key columns and data columns ``first:stop``."""
-        keep = self._keep(first, stop)
+        return self._rich_table(self._keep(first, stop), title)
+
+    def _rich_table(self, keep: list[int], title: bool) -> Table:
         from rich.table import Table
         from rich.text import Text
 
@@ -214,34 +212,53 @@ class TextTable:
         return [*range(k), *range(k + first, end)]
 
     def _blocks(self, max_width: int) -> list[tuple[list[int], list[int], bool]] | None:
-        """The blocks of columns the plain writer prints at ``max_width``, each as (columns,
-        widths, with the title), or None when rich prints the table (small, or too wide
-        with few data columns)."""
-        cells = len(self.columns) * (len(self.rows) + 1)
-        if cells <= FAST_CELLS:
-            return None
+        """The blocks of columns printed at ``max_width``, each as (columns, widths, with
+        the title): the whole table when it fits (and is big enough for the plain
+        writer), else as many data columns a block as fit, the key columns in each (a
+        grid of 40 segments is not squeezed to 4 characters a column); None when rich
+        prints the table as it is (small and fitting, or too narrow a width for even one
+        data column beside the key columns)."""
         widths = self._widths()
-        if sum(widths) + len(widths) + 1 <= max_width:
-            return [(list(range(len(widths))), widths, True)]
-        data = len(self.columns) - self.key_columns
-        if data <= PAGE_COLUMNS:
-            return None
+        n = len(widths)
+        small = n * (len(self.rows) + 1) <= FAST_CELLS
+        if sum(widths) + n + 1 <= max_width:
+            return None if small else [(list(range(n)), widths, True)]
+        if (
+            small
+            and sum(self._narrowest_keys()) + sum(widths[self.key_columns :]) + n + 1 <= max_width
+        ):
+            return None  # rich fits it by wrapping the row names
+        data = n - self.key_columns
         key = widths[: self.key_columns]
-        room = max_width - sum(key) - len(key) - 1
-        per = max(1, room // (max(widths[self.key_columns :]) + 1))
+        widest = max(widths[self.key_columns :], default=0) + 1
+        per = (max_width - sum(key) - len(key) - 1) // widest
+        if data <= 1 or per < 1:
+            return None
         blocks = []
         for first in range(0, data, per):
             keep = self._keep(first, first + per)
             blocks.append((keep, [widths[k] for k in keep], first == 0))
         return blocks
 
+    def _narrowest_keys(self) -> list[int]:
+        """The key columns' widths with their texts wrapped at every space (their longest
+        word), padding included: as narrow as rich makes them before it cuts cells."""
+        k = self.key_columns
+        texts = [[header for header, _ in self.columns[:k]], *(row[:k] for row in self.rows)]
+        columns = zip(*texts, strict=True)
+        return [2 + max(len(w) for t in column for w in t.split() or [""]) for column in columns]
+
     def __rich_console__(self, console: Console, options: ConsoleOptions) -> RenderResult:
         blocks = self._blocks(options.max_width)
         if blocks is None:
             yield self.rich_table()
             return
+        small = len(self.columns) * (len(self.rows) + 1) <= FAST_CELLS
         for keep, widths, title in blocks:
-            yield from self._render(console, options, keep, widths, title)
+            if small:  # each block as rich prints it
+                yield self._rich_table(keep, title)
+            else:
+                yield from self._render(console, options, keep, widths, title)
 
     def print_plain(self, console: Console) -> bool:
         """Print the table on a console that writes no styles (a file, a pipe) as rich
