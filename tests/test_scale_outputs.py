@@ -110,19 +110,21 @@ def test_to_json_written_from_the_model_is_to_dict(name: str | None) -> None:
 
 
 @pytest.mark.parametrize("kind", KINDS)
-def test_a_result_converted_in_place_is_the_converted_copy(kind: str) -> None:
-    """``_in_units_in_place`` (what the analysis calls on the US result it has just built)
-    gives what ``in_units`` gives; ``in_units`` leaves the result it converts as it was."""
+def test_a_result_with_its_rows_made_in_si_is_the_converted_copy(kind: str) -> None:
+    """A result whose rows ``result_of`` made in SI, the rest converted by
+    ``_with_rows_in`` (what the analysis does), gives what ``in_units`` gives of the US
+    result; ``in_units`` leaves the result it converts as it was."""
     from skidpc.analysis import evaluate_scenario
     from skidpc.analysis.pipeline import result_of
+    from skidpc.results import output_factors
 
     sc = skidpc.load(EXAMPLES / f"{kind}.toml")
     us = result_of(evaluate_scenario(sc))
     before = us.to_dict()
     copied = us.in_units("si").to_dict()
     assert us.to_dict() == before
-    fresh = result_of(evaluate_scenario(sc))
-    assert fresh._in_units_in_place("si").to_dict() == copied
+    rows_in_si = result_of(evaluate_scenario(sc), factors=output_factors("si"))
+    assert rows_in_si._with_rows_in("si").to_dict() == copied
     assert copied["segments"][0]["distance"] == pytest.approx(
         before["segments"][0]["distance"] * 0.3048
     )

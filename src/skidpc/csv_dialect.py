@@ -17,12 +17,7 @@ def semicolons(header: str) -> bool:
     return header.count(";") > header.count(",")
 
 
-def decimal_point(cell: str) -> str:
-    """``cell`` with the decimal comma of a number alone in it written as a point; any
-    other text as it is."""
-    return _DECIMAL_COMMA.sub(r"\1.\2", cell)
-
-
 def decimal_points(rows: list[list[str]]) -> list[list[str]]:
-    """The rows of a semicolon-separated file with each cell's decimal comma a point."""
-    return [list(map(decimal_point, row)) for row in rows]
+    """The rows of a semicolon-separated file with the decimal comma of each number alone
+    in its cell written as a point (``-16,3`` -> ``-16.3``); any other text as it is."""
+    return [[_DECIMAL_COMMA.sub(r"\1.\2", cell) for cell in row] for row in rows]

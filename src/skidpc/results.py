@@ -185,15 +185,6 @@ class Quantities(BaseModel):
         out: Self = _copied(self, values)
         return out
 
-    def _convert_in_place(self, factors: dict[str, float]) -> None:
-        """Scale this table's unit fields by ``factors`` (output factors of one system),
-        in place: only for a table nobody else holds (:meth:`RunResult._in_units_in_place`)."""
-        values = self.__dict__
-        for name, kind in self.UNITS.items():
-            value = values[name]
-            if value is not None:
-                values[name] = value * factors[kind]
-
 
 class WheeledDirection(Quantities):
     UNITS: ClassVar[dict[str, str]] = {
@@ -296,11 +287,6 @@ class SegmentResult(Quantities):
         out.__dict__["unloaded"] = self.unloaded.converted(system)
         out.__pydantic_fields_set__.update(("loaded", "unloaded"))
         return out
-
-    def _convert_in_place(self, factors: dict[str, float]) -> None:
-        super()._convert_in_place(factors)
-        self.loaded._convert_in_place(factors)
-        self.unloaded._convert_in_place(factors)
 
 
 class Summary(Quantities):
@@ -479,44 +465,29 @@ class RunResult(BaseModel):
     def in_units(self, system: UnitSystem) -> "RunResult":
         """This result (computed in US units) with every quantity in ``system`` and every
         message worded in it."""
-        if system == self.units:
-            return self
-        if self.units != "us":
-            raise ValueError("results are converted from US units only")
-        return self.model_copy(
-            update={
-                "units": system,
-                "segments": [s.converted(system) for s in self.segments],
-                "summary": None if self.summary is None else self.summary.converted(system),
-                "rut": None if self.rut is None else [r.converted(system) for r in self.rut],
-                "diagnostics": [d.in_units(system) for d in self.diagnostics],
-                "max_load": None if self.max_load is None else self.max_load.converted(system),
-            }
-        )
+        return self._converted(system, rows=True)
 
-    def _in_units_in_place(self, system: UnitSystem, rows_converted: bool = False) -> "RunResult":
-        """:meth:`in_units` of a result just made, that no one else holds: its segments'
-        and rut rows' numbers are scaled where they are (0.2 s less for 10,000 segments
-        than copying 40,000 tables); the result itself is unusable afterwards. The
-        analysis calls it on the US result it has just built (:func:`skidpc.run`).
-        ``rows_converted``: the rows were made in ``system`` already (``result_of`` with
-        its output factors), only the rest is converted."""
+    def _with_rows_in(self, system: UnitSystem) -> "RunResult":
+        """:meth:`in_units` of a result whose segment and rut rows were made in ``system``
+        already (``result_of`` with the system's output factors, :func:`skidpc.run`):
+        the summary, messages and maximum load converted, the rows kept."""
+        return self._converted(system, rows=False)
+
+    def _converted(self, system: UnitSystem, rows: bool) -> "RunResult":
         if system == self.units:
             return self
         if self.units != "us":
             raise ValueError("results are converted from US units only")
-        factors = output_factors(system)
-        for rows in () if rows_converted else (self.segments, self.rut or ()):
-            for row in rows:
-                row._convert_in_place(factors)
-        return self.model_copy(
-            update={
-                "units": system,
-                "summary": None if self.summary is None else self.summary.converted(system),
-                "diagnostics": [d.in_units(system) for d in self.diagnostics],
-                "max_load": None if self.max_load is None else self.max_load.converted(system),
-            }
-        )
+        update: dict[str, Any] = {
+            "units": system,
+            "summary": None if self.summary is None else self.summary.converted(system),
+            "diagnostics": [d.in_units(system) for d in self.diagnostics],
+            "max_load": None if self.max_load is None else self.max_load.converted(system),
+        }
+        if rows:
+            update["segments"] = [s.converted(system) for s in self.segments]
+            update["rut"] = None if self.rut is None else [r.converted(system) for r in self.rut]
+        return self.model_copy(update=update)
 
     def json_data(self) -> dict[str, Any]:
         """:meth:`to_dict` before its non-finite numbers are nulled (:func:`finite_json`;

@@ -220,7 +220,7 @@ class TextTable:
         data column beside the key columns)."""
         widths = self._widths()
         n = len(widths)
-        small = n * (len(self.rows) + 1) <= FAST_CELLS
+        small = self._small()
         if sum(widths) + n + 1 <= max_width:
             return None if small else [(list(range(n)), widths, True)]
         if (
@@ -240,6 +240,10 @@ class TextTable:
             blocks.append((keep, [widths[k] for k in keep], first == 0))
         return blocks
 
+    def _small(self) -> bool:
+        """Few enough cells for rich to print (:data:`FAST_CELLS`)."""
+        return len(self.columns) * (len(self.rows) + 1) <= FAST_CELLS
+
     def _narrowest_keys(self) -> list[int]:
         """The key columns' widths with their texts wrapped at every space (their longest
         word), padding included: as narrow as rich makes them before it cuts cells."""
@@ -253,7 +257,7 @@ class TextTable:
         if blocks is None:
             yield self.rich_table()
             return
-        small = len(self.columns) * (len(self.rows) + 1) <= FAST_CELLS
+        small = self._small()
         for keep, widths, title in blocks:
             if small:  # each block as rich prints it
                 yield self._rich_table(keep, title)

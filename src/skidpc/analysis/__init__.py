@@ -41,11 +41,10 @@ def run(scenario: Scenario, units: UnitSystem | None = None) -> RunResult:
 
 
 def _in_units(result: RunResult, system: UnitSystem) -> RunResult:
-    """A finite result of :func:`_result` for ``system``, just made, in ``system``: its
-    rows were made in ``system`` (and checked there: a conversion can overflow), the rest
-    is converted (where its numbers are: nothing else holds them) and checked again, or
-    the result as it is when ``system`` is US."""
-    converted = result._in_units_in_place(system, rows_converted=True)
+    """A finite result of :func:`_result` for ``system`` in ``system``: its rows were made
+    in ``system`` (and checked there: a conversion can overflow), the rest is converted
+    and checked again; the result as it is when ``system`` is US."""
+    converted = result._with_rows_in(system)
     return result if converted is result else finite_result(converted, rows_checked=True)
 
 

@@ -273,7 +273,7 @@ def result_of(
     ``segments=False``: without the segments' results (an empty list). With ``factors``
     (the output factors of a unit system) the rows of the segments and of the rut table
     are made in that system, the rest left in US units, for
-    :meth:`RunResult._in_units_in_place` with ``rows_converted`` (:func:`skidpc.run`)."""
+    :meth:`RunResult._with_rows_in` (:func:`skidpc.run`)."""
     with np.errstate(all="ignore"):
         return finite_result(_result_of(ev, v, segments, factors))
 
