@@ -126,6 +126,12 @@ def test_run_to_json_needs_no_rich_console() -> None:
     assert "rich" not in loaded and "numpy" in loaded
 
 
+def test_rut_to_json_needs_no_rich_console() -> None:
+    # the rut curves are written by orjson; the table code (skidpc.report) is not loaded
+    loaded = loaded_after(["rut", str(EXAMPLES / "forwarder.toml"), "--format", "json"])
+    assert "rich" not in loaded and "skidpc.report" not in loaded and "orjson" in loaded
+
+
 def test_the_console_script_builds_only_the_command_asked_for() -> None:
     done = python(
         "import skidpc.cli as c\n"

@@ -18,7 +18,6 @@ from . import precision
 from .field_labels import field_label
 from .models.rut import MAX_ROUND_TRIPS
 from .precision import RUT_DEPTH_DECIMALS, number_format, wood_decimals
-from .report import grid_rows, rut_short_segments, summary_rows
 from .results import RunResult
 from .scenario import FIELD_UNITS
 from .trail import Trail, profile
@@ -48,6 +47,8 @@ def _bold() -> Font:
 
 def result_csv(result: RunResult, source: str = "") -> str:
     """The results grid, summary and rut table as CSV (one block per section)."""
+    from .report import grid_rows, summary_rows  # imports rich: not at the rut JSON's start
+
     buf = io.StringIO()
     w = csv.writer(buf)
     w.writerow(["scenario", result.title or source])
@@ -193,6 +194,8 @@ def _ordinal(table: str, i: int) -> str:
 
 
 def _segments_sheet(ws: Worksheet, result: RunResult) -> None:
+    from .report import grid_rows  # imports rich: not at the rut JSON's start
+
     _header(ws, ["Quantity", "Unit"] + [f"Segment {s.index}" for s in result.segments])
     for name, unit, values, decimals in grid_rows(result):
         ws.append([name, unit] + list(values))
@@ -274,6 +277,8 @@ def _profile_sheet(ws: Worksheet, result: RunResult) -> None:
 
 
 def _production_sheet(ws: Worksheet, result: RunResult) -> None:
+    from .report import summary_rows  # imports rich: not at the rut JSON's start
+
     _header(ws, ["Quantity", "Unit", "Value"])
     for name, unit, value, decimals in summary_rows(result):
         ws.append([name, unit, value])
@@ -285,6 +290,8 @@ def _production_sheet(ws: Worksheet, result: RunResult) -> None:
 
 def _rut_sheet(ws: Worksheet, trail: Trail) -> None:
     from openpyxl.chart import LineChart, Reference
+
+    from .report import rut_short_segments  # imports rich: not at the rut JSON's start
 
     result = trail.result
     unit = label("machine_length", result.units)

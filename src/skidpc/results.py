@@ -6,6 +6,7 @@ the table, the page and the workbook's display formats.
 """
 
 import json
+from collections.abc import Iterable
 from typing import Any, ClassVar, Literal, NamedTuple, Self
 
 from pydantic import (
@@ -86,11 +87,25 @@ class Measure(NamedTuple):
         fmt = self.us if system == "us" else self.si
         if self.kind is None:
             return format(self.value, fmt)
-        if self.kind in OUTPUT_UNITS:
-            shown = self.value * output_factor(self.kind, system)
-        else:
-            shown = input_from_us(self.value, self.kind, system) if self.kind in INPUT_UNITS else 0
-        return f"{format(shown, fmt)} {label(self.kind, system)}"
+        key = (self.kind, system)
+        if key not in _QUOTED:
+            _QUOTED[key] = _quoted_unit(self.kind, system)
+        factor, unit = _QUOTED[key]
+        shown = 0 if factor is None else self.value * factor
+        return f"{format(shown, fmt)} {unit}"
+
+
+#: (kind, system) → (factor from US, unit label) of the kinds a :class:`Measure` quotes.
+_QUOTED: dict[tuple[str, UnitSystem], tuple[float | None, str]] = {}
+
+
+def _quoted_unit(kind: str, system: UnitSystem) -> tuple[float | None, str]:
+    """A result kind's output factor or an input kind's (None for a kind of neither,
+    quoted as 0), and the kind's unit label."""
+    if kind in OUTPUT_UNITS:
+        return output_factor(kind, system), label(kind, system)
+    factor = input_from_us(1.0, kind, system) if kind in INPUT_UNITS else None
+    return factor, label(kind, system)
 
 
 class Diagnostic(BaseModel):
@@ -132,7 +147,34 @@ class Diagnostic(BaseModel):
             "message": _word(template, values, "us"),
             "suggestion": suggestion,
         }
-        return cls._made(fields, template, dict(values))
+        return cls._made(fields, template, values)  # ``values``: this call's own dict
+
+    @classmethod
+    def per_segment(
+        cls,
+        severity: Severity,
+        code: str,
+        segments: Iterable[int],
+        template: str,
+        suggestion: str | None = None,
+    ) -> list["Diagnostic"]:
+        """``worded(severity, code, j, template, suggestion, j=j)`` for each segment ``j``
+        of ``segments``, for a template that quotes only ``{j}``: made in one loop (a
+        warning on every one of 10,000 segments)."""
+        return [
+            built(
+                cls,
+                {
+                    "severity": severity,
+                    "code": code,
+                    "segment": j,
+                    "message": template.format(j=j),
+                    "suggestion": suggestion,
+                },
+                {"_template": template, "_values": {"j": j}},
+            )
+            for j in segments
+        ]
 
     @classmethod
     def _made(
@@ -156,9 +198,13 @@ class Diagnostic(BaseModel):
 
 
 def _word(template: str, values: dict[str, Measure | str | int], system: UnitSystem) -> str:
-    return template.format(
-        **{k: m.quote(system) if isinstance(m, Measure) else m for k, m in values.items()}
-    )
+    shown = values  # copied when a value is a Measure (one loop: thousands of warnings)
+    for key, m in values.items():
+        if isinstance(m, Measure):
+            if shown is values:
+                shown = dict(values)
+            shown[key] = m.quote(system)
+    return template.format_map(shown)
 
 
 class Quantities(BaseModel):

@@ -108,7 +108,8 @@ def rut_curves(
         return RutCurves(result, None, None)
     f = output_factor("machine_length", system)
     with np.errstate(all="ignore"):
-        every = rut_curve(ruts, round_trips) * f
+        every = rut_curve(ruts, round_trips)
+        every *= f  # in place (see rut_curve)
     curves = list(every)
     limits = [float(s.max_rut_depth or 0.0) * f for s in scenario.to_us().segment]
     bad = (np.flatnonzero(~np.isfinite(every).all(axis=1)) + 1).tolist()

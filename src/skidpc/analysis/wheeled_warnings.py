@@ -189,16 +189,12 @@ def bogie_track_ruts(values: ScenarioValues, count: int) -> list[Diagnostic]:
     """``rut_model_out_of_range`` per segment when the rut depth runs on bogie tracks (C-5)."""
     if values.scenario.bogie_tracks is None:
         return []
-    return [
-        Diagnostic.worded(
-            "warning",
-            "rut_model_out_of_range",
-            j,
-            "Rut depth on segment {j}: Wronski & Humphreys fitted their rut model to tires, "
-            "not to bogie tracks; each side's track is treated as one wheel with the track's "
-            "footprint",
-            "take the rut depths and passes as indicative only",
-            j=j,
-        )
-        for j in range(1, count + 1)
-    ]
+    return Diagnostic.per_segment(
+        "warning",
+        "rut_model_out_of_range",
+        range(1, count + 1),
+        "Rut depth on segment {j}: Wronski & Humphreys fitted their rut model to tires, "
+        "not to bogie tracks; each side's track is treated as one wheel with the track's "
+        "footprint",
+        "take the rut depths and passes as indicative only",
+    )

@@ -175,7 +175,8 @@ def rut_curve(rut_per_pass_in: ArrayLike, round_trips: int) -> FloatArray:
     """
     Q = np.sum(np.asarray(rut_per_pass_in, dtype=float) ** 2, axis=-1)
     m = np.arange(1, round_trips + 1)
-    return np.sqrt(np.multiply.outer(Q, m))
+    depth = np.multiply.outer(Q, m)
+    return np.sqrt(depth, out=depth)  # in place: 10,000 segments × 500 trips is 40 MB
 
 
 # --------------------------------------------------------------------------- per pass
