@@ -195,6 +195,37 @@ def test_an_si_scenario_is_converted_to_us_once() -> None:
     assert key not in validation._US_FORMS
 
 
+@pytest.mark.parametrize(
+    ("path", "value"),
+    [
+        (("segment", 0, "slope"), float("inf")),  # what a conversion past 1.8e308 gives
+        (("segment", 0, "cone_index"), float("nan")),
+        (("vehicle", "weight"), -float("inf")),
+        (("segment", 1, "distance"), -5.0),  # an ordinary refusal
+        (("operation", "turn_weight"), 2**60),  # beyond ±2**53: out of range
+    ],
+)
+def test_converted_data_is_refused_with_the_same_lines(path: tuple[Any, ...], value: Any) -> None:
+    """The US form of a validated SI scenario skips the pre-pass over every number
+    (``converted=True``) and looks for non-finite numbers only when the validator refuses
+    the data: a refusal has the lines the full check gives."""
+    from skidpc.scenario import ScenarioError
+    from skidpc.scenario import validate as validation
+
+    data = copy.deepcopy(skidpc.load(EXAMPLES / "cable_skidder.toml").model_dump())
+    table = data
+    for key in path[:-1]:
+        table = table[key]
+    table[path[-1]] = value
+    lines = []
+    for converted in (False, True):
+        with pytest.raises(ScenarioError) as refused:
+            validation._validate(data, "x", converted=converted)
+        lines.append(refused.value.problems)
+    assert lines[0] == lines[1] and len(lines[0]) == 1
+    assert lines[0][0].startswith(f"{path[0]}") and str(path[-1]) in lines[0][0]
+
+
 def test_segments_convert_as_each_table_converts() -> None:
     """The segments of a long trail are converted with each field's factor found once:
     the same numbers, bit for bit and of the same types, as field by field; booleans,

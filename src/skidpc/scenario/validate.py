@@ -37,27 +37,43 @@ def _checked(
     data: Mapping[str, Any],
     source: str,
     unexpected: tuple[type[Exception], ...] = (),
+    converted: bool = False,
 ) -> T:
     """``validate(dict(data))``, its problems (and non-finite numbers, and the
-    ``unexpected`` errors) raised as :class:`ScenarioError` lines."""
-    problems = _find_non_finite(data)
-    if problems:
-        raise ScenarioError(source, problems)
+    ``unexpected`` errors) raised as :class:`ScenarioError` lines.
+
+    ``converted``: ``data`` is a validated scenario's, converted to other units, so the
+    only new thing :func:`_find_non_finite` could find is a number the conversion took
+    beyond the largest float, which the validator refuses too: it is looked for only
+    then (the same lines, and one pass fewer over 10,000 segments when all is well)."""
+    if not converted:
+        _raise_non_finite(data, source)
     try:
         return validate(dict(data))
     except ValidationError as exc:
+        if converted:
+            _raise_non_finite(data, source)
         raise ScenarioError(source, _problems(exc, data)) from None
     except unexpected as exc:  # never seen
+        if converted:
+            _raise_non_finite(data, source)
         raise ScenarioError(source, [f"cannot be validated: {exc}"]) from None
 
 
-def _validate(raw: Any, source: str) -> Scenario:
+def _raise_non_finite(data: Mapping[str, Any], source: str) -> None:
+    problems = _find_non_finite(data)
+    if problems:
+        raise ScenarioError(source, problems)
+
+
+def _validate(raw: Any, source: str, converted: bool = False) -> Scenario:
+    """``raw`` as a :class:`Scenario` (``converted``: see :func:`_checked`)."""
     if not isinstance(raw, Mapping):
         raise ScenarioError(source, ["the scenario must be a table (TOML) or an object (JSON)"])
     unexpected = (ArithmeticError, ValueError, TypeError, RecursionError)
     # The model's own validator: model_dump then uses the serializer built with it (a
     # TypeAdapter would build the model's schema a second time on the first dump).
-    return _checked(Scenario.model_validate, raw, source, unexpected)
+    return _checked(Scenario.model_validate, raw, source, unexpected, converted)
 
 
 #: The US form of each SI scenario alive, by its id (a scenario is frozen: its US form
@@ -74,7 +90,7 @@ def us_form(sc: Scenario, source: str = "scenario") -> Scenario:
     if known is not None and known[0]() is sc:
         return known[1]
     try:
-        us = _validate(convert_tree(sc.model_dump(), sc.units), source)
+        us = _validate(convert_tree(sc.model_dump(), sc.units), source, converted=True)
     except ScenarioError as exc:
         noted = [p + US_FORM_NOTE for p in exc.problems if not p.startswith("… and ")]
         raise ScenarioError(source, noted, exc.count) from None
