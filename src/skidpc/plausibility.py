@@ -27,9 +27,8 @@ from __future__ import annotations
 
 from collections import Counter
 from collections.abc import Callable, Iterator
-from dataclasses import dataclass
 from functools import partial
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, NamedTuple
 
 import numpy as np
 
@@ -43,8 +42,7 @@ __all__ = ["PLAUSIBLE", "Range", "check", "plausibility_warnings", "units_verdic
 __all__ += ["with_plausibility"]
 
 
-@dataclass(frozen=True)
-class Range:
+class Range(NamedTuple):  # a NamedTuple, not a dataclass: made at once, as every command starts
     """The plausible values of one field: ``us`` and ``si`` as (low, high), inclusive;
     ``si`` None when the field has the same unit in both systems."""
 
@@ -170,8 +168,7 @@ def _warnings(code: str, found: list[tuple[int | None, str, str]]) -> list[Diagn
 UNITS_VERDICT_FIELDS = 2
 
 
-@dataclass(frozen=True)
-class _Finding:
+class _Finding(NamedTuple):
     """One number outside its plausible range in the file's system."""
 
     section: str

@@ -27,7 +27,7 @@ import math
 import numbers
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
-from typing import Any, Literal
+from typing import Any, Literal, NamedTuple
 
 from pydantic import BaseModel
 
@@ -60,8 +60,7 @@ _BIG_RATIO = 1e150
 _VEHICLE_TABLES = ("tires", "brakes", "bogie_tracks")
 
 
-@dataclass(frozen=True)
-class Distribution:
+class Distribution(NamedTuple):  # not a dataclass: made at once, as every command starts
     """One field's distribution, in the file's units.
 
     lower, upper : the truncation interval: ``low``/``high`` intersected with the field's
