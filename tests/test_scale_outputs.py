@@ -161,6 +161,28 @@ def test_array_json_writes_arrays_as_lists_of_the_same_numbers() -> None:
     assert layout.sub("0", text) == layout.sub("0", dumped)
 
 
+@pytest.mark.parametrize("count", [0, 1, 3, 4, 5, 8, 9])
+@pytest.mark.parametrize("tail", [False, True])
+def test_array_json_in_pieces_is_array_json(count: int, tail: bool) -> None:
+    """The rut curves' JSON made 4 segments at a time is the same bytes as made at once:
+    the lists' lengths around the chunk's (4), with and without a key after the list
+    (the rut JSON's ``diagnostics``), a head with a nested list and non-ASCII text."""
+    import numpy as np
+
+    from skidpc.writers import array_json, array_json_pieces
+
+    segments = [
+        {"index": j, "curve": np.array([j / 7, np.nan, 1e-7]), "note": "é\n[x]"}
+        for j in range(1, count + 1)
+    ]
+    data: dict[str, Any] = {"units": "si", "head": {"segments": [1, 2]}, "segments": segments}
+    if tail:
+        data["diagnostics"] = [{"code": "not_finite", "segment": None}]
+    for newline in (False, True):
+        joined = b"".join(array_json_pieces(data, "segments", newline, chunk=4))
+        assert joined == array_json(data, newline)
+
+
 def test_a_long_list_of_segments_is_shortened_to_runs() -> None:
     """The slip-floor note under the grid named all 20,000 directions of a 10,000-segment
     trail; runs of consecutive segments are now one item, and past 12 runs the list is
@@ -328,12 +350,13 @@ def test_finite_json_nulls_every_non_finite_number() -> None:
 
 
 def test_cli_json_of_a_long_trail_is_json_dumps_but_for_number_spelling(tmp_path: Path) -> None:
-    """``skidpc run`` and ``skidpc rut`` of 300 segments write what ``json.dumps`` writes."""
+    """``skidpc run`` and ``skidpc rut`` of 600 segments write what ``json.dumps`` writes
+    (the rut curves in two pieces of 500 segments and 100)."""
     from typer.testing import CliRunner
 
     from skidpc.cli import app
 
-    sc = _long("tracked_skidder", 300)
+    sc = _long("tracked_skidder", 600)
     path = tmp_path / "long.json"
     path.write_text(json.dumps(sc.model_dump(mode="json", exclude_none=True)))
     for command in ("run", "rut"):
@@ -344,8 +367,8 @@ def test_cli_json_of_a_long_trail_is_json_dumps_but_for_number_spelling(tmp_path
         assert text.endswith("}\n")
         _same_json(text[:-1], json.loads(text))
     data = json.loads((tmp_path / "rut.json").read_text())
-    assert len(data["segments"]) == 300
-    assert len(data["segments"][299]["rut_depth_after_round_trip"]) == 500
+    assert len(data["segments"]) == 600
+    assert len(data["segments"][599]["rut_depth_after_round_trip"]) == 500
 
 
 def _trail_of(path: Path, order: list[int]) -> skidpc.Scenario:

@@ -10,7 +10,7 @@ only when something is printed.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 from itertools import filterfalse
 from operator import itemgetter
@@ -52,6 +52,43 @@ def array_json(data: Any, newline: bool = False) -> bytes:
         data, option=option | orjson.OPT_APPEND_NEWLINE if newline else option
     )
     return out
+
+
+#: Items of the long list :func:`array_json_pieces` writes per orjson call.
+ARRAY_JSON_CHUNK = 500
+
+
+def array_json_pieces(
+    data: dict[str, Any], key: str, newline: bool = False, chunk: int = ARRAY_JSON_CHUNK
+) -> Iterator[bytes]:
+    """:func:`array_json` of ``data``, whose top-level ``key`` holds a long list, made and
+    yielded ``chunk`` items at a time: the same bytes, joined, without the whole text in
+    memory at once (142 MB for the rut curves of 10,000 segments, every page of it
+    touched afresh). Each chunk is ``data`` with a slice of the list (the keys after
+    ``key`` in the last chunk only); its items are its text between the line that opens
+    the list (``\\n  "key": [\\n``: no string holds a raw newline, so the line is found
+    only there) and the list's closing line."""
+    import orjson
+
+    items = data[key]
+    if not isinstance(items, list) or len(items) <= chunk:
+        yield array_json(data, newline)
+        return
+    names = list(data)
+    head = {k: data[k] for k in names[: names.index(key)]}
+    tail = {k: data[k] for k in names[names.index(key) + 1 :]}
+    opening = b"\n  " + orjson.dumps(key) + b": [\n    "  # the items are indented by 4
+    close = b"\n  ]\n}"  # the list's closing line, then the table's (no key after it)
+    for at in range(0, len(items), chunk):
+        last = at + chunk >= len(items)
+        text = array_json(
+            {**head, key: items[at : at + chunk], **(tail if last else {})}, newline and last
+        )
+        start = text.index(opening) + len(opening)
+        if not (last or text.endswith(close)):
+            raise AssertionError("array_json_pieces: an unexpected layout")  # never seen
+        yield text[:start] if at == 0 else b",\n    "
+        yield text[start:] if last else text[start : -len(close)]
 
 
 def _write(

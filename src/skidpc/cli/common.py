@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import re
 import sys
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, Any, Literal
 
@@ -171,7 +171,7 @@ def wrote(output: Path) -> None:
     say(f"wrote {output}", stderr=True)
 
 
-def emit(text: str | bytes | Sequence[bytes | memoryview], output: Path | None) -> None:
+def emit(text: str | bytes | Iterable[bytes | memoryview], output: Path | None) -> None:
     """``text`` (or UTF-8 bytes, or pieces of them written one after the other) on stdout,
     or into ``output`` (then one ``wrote FILE`` line on stderr)."""
     pieces = [text] if isinstance(text, bytes) else text
