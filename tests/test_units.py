@@ -195,20 +195,38 @@ def test_an_si_scenario_is_converted_to_us_once() -> None:
     assert key not in validation._US_FORMS
 
 
+FINITE = "must be a finite number (not NaN or infinity)"
+
+
 @pytest.mark.parametrize(
-    ("path", "value"),
+    ("path", "value", "line"),
     [
-        (("segment", 0, "slope"), float("inf")),  # what a conversion past 1.8e308 gives
-        (("segment", 0, "cone_index"), float("nan")),
-        (("vehicle", "weight"), -float("inf")),
-        (("segment", 1, "distance"), -5.0),  # an ordinary refusal
-        (("operation", "turn_weight"), 2**60),  # beyond ±2**53: out of range
+        # what a conversion past 1.8e308 gives
+        (("segment", 0, "slope"), float("inf"), f"segment[1].slope = inf: {FINITE}"),
+        (("segment", 0, "cone_index"), float("nan"), f"segment[1].cone_index = nan: {FINITE}"),
+        (("vehicle", "weight"), -float("inf"), f"vehicle.weight = -inf: {FINITE}"),
+        # an ordinary refusal, worded from pydantic's error
+        (
+            ("segment", 1, "distance"),
+            -5.0,
+            "segment[2].distance = -5.0: Input should be greater than 0",
+        ),
+        # 2**60 = 1152921504606846976, beyond ±2**53: out of range, found by the pre-pass
+        (
+            ("operation", "turn_weight"),
+            2**60,
+            "operation.turn_weight = 1152921504606846976: out of range (no field takes a "
+            "number this large; integers are taken up to ±2**53 = 9007199254740992)",
+        ),
     ],
 )
-def test_converted_data_is_refused_with_the_same_lines(path: tuple[Any, ...], value: Any) -> None:
+def test_converted_data_is_refused_with_the_same_lines(
+    path: tuple[Any, ...], value: Any, line: str
+) -> None:
     """The US form of a validated SI scenario skips the pre-pass over every number
     (``converted=True``) and looks for non-finite numbers only when the validator refuses
-    the data: a refusal has the lines the full check gives."""
+    the data: a refusal has the line the full check gives (without the pass after the
+    validator's refusal, 2**60 would be "Input should be less than or equal to 500000")."""
     from skidpc.scenario import ScenarioError
     from skidpc.scenario import validate as validation
 
@@ -217,13 +235,10 @@ def test_converted_data_is_refused_with_the_same_lines(path: tuple[Any, ...], va
     for key in path[:-1]:
         table = table[key]
     table[path[-1]] = value
-    lines = []
     for converted in (False, True):
         with pytest.raises(ScenarioError) as refused:
             validation._validate(data, "x", converted=converted)
-        lines.append(refused.value.problems)
-    assert lines[0] == lines[1] and len(lines[0]) == 1
-    assert lines[0][0].startswith(f"{path[0]}") and str(path[-1]) in lines[0][0]
+        assert refused.value.problems == [line]
 
 
 def test_segments_convert_as_each_table_converts() -> None:

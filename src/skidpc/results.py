@@ -162,8 +162,7 @@ class Diagnostic(BaseModel):
         of ``segments``, for a template that quotes only ``{j}``: made in one loop (a
         warning on every one of 10,000 segments)."""
         return [
-            built(
-                cls,
+            cls._made(
                 {
                     "severity": severity,
                     "code": code,
@@ -171,7 +170,8 @@ class Diagnostic(BaseModel):
                     "message": template.format(j=j),
                     "suggestion": suggestion,
                 },
-                {"_template": template, "_values": {"j": j}},
+                template,
+                {"j": j},
             )
             for j in segments
         ]
