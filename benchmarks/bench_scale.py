@@ -13,7 +13,9 @@ maxload`` of the same trails. It prints the wall time from load to written outpu
         [--distinct] [--part-c] [--repeat N]
 
 ``--repeat N``: each row the median of N fresh processes (the machine's noise moves a
-single figure by a tenth or more).
+single figure by a tenth or more). With 10,000 segments, a last line gives the time of a
+reference workload (Python's ``tomllib`` reading the cable skidder's file) before and
+after the rows, so that runs on a busy and a quiet day can be told apart.
 
 Targets (issue 24): under 1 s for load + run/rut with their outputs; maxload under 10 s
 and 2 GB.
@@ -161,6 +163,30 @@ def _median(runs: list[dict[str, Any]]) -> dict[str, Any]:
     return out
 
 
+#: The reference workload: Python's own ``tomllib`` reading the 10,000-segment cable
+#: skidder file, in a fresh process (pure-Python work, as most of a command is).
+REFERENCE = "import sys, time, tomllib; t = time.perf_counter(); tomllib.loads(open(sys.argv[1]).read()); print(time.perf_counter() - t)"
+
+
+def reference_seconds(path: Path, runs: int = 5) -> float:
+    """The median time of :data:`REFERENCE` on ``path``: how fast the machine is during
+    this run of the benchmark (a busy spell slows it and every row alike)."""
+    import statistics
+
+    times = [
+        float(
+            subprocess.run(
+                [sys.executable, "-c", REFERENCE, str(path)],
+                capture_output=True,
+                text=True,
+                check=True,
+            ).stdout
+        )
+        for _ in range(runs)
+    ]
+    return statistics.median(times)
+
+
 def main() -> None:
     if len(sys.argv) > 1 and sys.argv[1] == "--child":
         child(sys.argv[2:])
@@ -189,6 +215,8 @@ def main() -> None:
         print("built included); again: the same command a second time in that process")
         head = f"{'file':<18} {'command':<7} {'format':<6} {'units':<5} {'s':>7} {'again':>7}"
         print(f"{head} {'MB':>7} exit")
+        reference = files["cable_skidder"] if opts.segments == 10_000 else None
+        before = None if reference is None else reference_seconds(reference)
         jobs = (
             []
             if opts.maxload_only
@@ -212,6 +240,12 @@ def main() -> None:
                 f"{'' if m['warm'] is None else format(m['warm'], '.2f'):>7} "
                 f"{m['peak_mb']:7.0f} {m['exit']}",
                 flush=True,
+            )
+        if reference is not None and before is not None:
+            after = reference_seconds(reference)
+            print(
+                f"reference (tomllib reading the cable skidder's file, median of 5): "
+                f"{before:.3f} s before the rows, {after:.3f} s after"
             )
 
 
