@@ -81,6 +81,27 @@ def test_the_version_is_written_once_and_cited_the_same() -> None:
     ("args", "extra"),
     [
         (["serve", "--port", "1"], "web"),
+        (
+            [
+                "batch",
+                str(EXAMPLES / "batch" / "variants.csv"),
+                "--scenario",
+                str(EXAMPLES / "cable_skidder.toml"),
+                "-o",
+                "TABLE.parquet",
+            ],
+            "dask",
+        ),
+        (
+            [
+                "calibrate",
+                str(EXAMPLES / "cable_skidder.toml"),
+                str(EXAMPLES / "calibration" / "time_study_synthetic.csv"),
+                "--plot",
+                "PLOT.png",
+            ],
+            "plot",
+        ),
         (["run", str(EXAMPLES / "forwarder.toml"), "--plot", "PLOT.png"], "plot"),
         (["run", str(EXAMPLES / "forwarder.toml"), "-o", "BOOK.xlsx"], "excel"),
         (
@@ -108,6 +129,7 @@ def test_the_version_is_written_once_and_cited_the_same() -> None:
 def test_a_missing_extra_is_named_in_one_line(args: list[str], extra: str, tmp_path: Path) -> None:
     args = [a.replace("PLOT.png", str(tmp_path / "p.png")) for a in args]
     args = [a.replace("BOOK.xlsx", str(tmp_path / "b.xlsx")) for a in args]
+    args = [a.replace("TABLE.parquet", str(tmp_path / "t.parquet")) for a in args]
     done = _cli(args, cwd=tmp_path)
     assert done.returncode == 2, done.stderr
     lines = done.stderr.strip().splitlines()
@@ -115,6 +137,48 @@ def test_a_missing_extra_is_named_in_one_line(args: list[str], extra: str, tmp_p
     assert f"needs the [{extra}] extra" in lines[0]
     assert f"pip install 'skidpc[{extra}]'" in lines[0]
     assert "Traceback" not in done.stderr
+    assert done.stdout == ""  # said before any work: no table, no fit printed
+    assert list(tmp_path.iterdir()) == []
+    if args[0] == "serve":  # the line docs/getting-started.md shows
+        assert "(uvicorn is not installed)" in lines[0]
+
+
+#: Modules that the core's dependencies bring and that skidpc imports by name (pydantic's).
+BROUGHT_BY_CORE = {"pydantic_core", "annotated_types"}
+
+
+def test_every_library_imported_is_the_cores_or_an_extras() -> None:
+    """Each third-party module that ``src/skidpc`` imports is a core dependency or one an
+    extra installs (:data:`skidpc.extras.EXTRAS`), so that a missing one is named: a
+    module missing from both (starlette's anyio was) would give a traceback on a core
+    install, which the blocking of the extras' modules above cannot see."""
+    import ast
+
+    from skidpc.extras import EXTRAS
+
+    imported: dict[str, str] = {}
+    for path in sorted((ROOT / "src" / "skidpc").rglob("*.py")):
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            if isinstance(node, ast.Import):
+                names = [alias.name for alias in node.names]
+            elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
+                names = [node.module]
+            else:
+                continue
+            for name in names:
+                imported.setdefault(name.split(".")[0], path.name)
+    third_party = {
+        name: where
+        for name, where in imported.items()
+        if name not in sys.stdlib_module_names and name != "skidpc"
+    }
+    assert "anyio" in third_party and "numpy" in third_party  # the walk sees the imports
+    unknown = {
+        name: where
+        for name, where in third_party.items()
+        if name not in CORE | BROUGHT_BY_CORE | set(EXTRAS)
+    }
+    assert unknown == {}
 
 
 @pytest.mark.parametrize(

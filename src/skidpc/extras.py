@@ -12,6 +12,7 @@ from __future__ import annotations
 EXTRAS: dict[str, str] = {
     "fastapi": "web",
     "starlette": "web",
+    "anyio": "web",  # starlette's, imported by the app for its worker threads
     "uvicorn": "web",
     "httptools": "web",
     "uvloop": "web",
@@ -22,6 +23,7 @@ EXTRAS: dict[str, str] = {
     "pyproj": "geo",
     "shapely": "geo",
     "rasterio": "geo",
+    "affine": "geo",  # rasterio's
     "SALib": "uncertainty",
     "dask": "dask",
     "distributed": "dask",
@@ -29,6 +31,15 @@ EXTRAS: dict[str, str] = {
     "openpyxl": "excel",
     "matplotlib": "plot",
 }
+
+
+def require(module: str) -> None:
+    """Raise the ImportError of a missing ``module`` (an extra's) before any work that
+    needs it is done, without importing it (:func:`importlib.util.find_spec`)."""
+    from importlib.util import find_spec
+
+    if find_spec(module) is None:
+        raise ImportError(f"No module named {module!r}", name=module)
 
 
 def extra_for(error: ImportError) -> str | None:

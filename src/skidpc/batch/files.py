@@ -6,6 +6,8 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from ..extras import require
+
 if TYPE_CHECKING:  # pragma: no cover
     import pandas as pd
 
@@ -35,6 +37,7 @@ def read_table(path: str | Path) -> pd.DataFrame:
         if suffix == ".csv":
             table = pd.read_csv(path, skipinitialspace=True, **_csv_dialect(path))
         else:
+            require("pyarrow")  # pandas' own message names no extra
             table = pd.read_parquet(path)
     except FileNotFoundError:
         raise TableError([f"{path}: file not found"]) from None
@@ -62,6 +65,7 @@ def write_table(frame: pd.DataFrame, path: Path) -> None:
     if suffix == ".csv":
         frame.to_csv(path, index=False)
     elif suffix in (".parquet", ".pq"):
+        require("pyarrow")
         frame.to_parquet(path, index=False)
     elif suffix == ".xlsx":
         frame.to_excel(path, index=False, engine="openpyxl", sheet_name="batch")

@@ -46,6 +46,18 @@ def _check_options(output: Path | None, workers: int | None, dask: str | None) -
             raise fail_invalid(f"-o {output}: write a .csv, .parquet or .xlsx file")
         if not output.parent.is_dir():
             raise fail_invalid(f"-o {output}: folder {output.parent} does not exist")
+        _require_writer(output.suffix.lower())
+
+
+def _require_writer(suffix: str) -> None:
+    """The library that writes ``suffix``, looked for before the batch runs (a missing
+    extra is named in one line, exit 2)."""
+    from ..extras import require
+
+    if suffix in (".parquet", ".pq"):
+        require("pyarrow")
+    elif suffix == ".xlsx":
+        require("openpyxl")
 
 
 @contextmanager

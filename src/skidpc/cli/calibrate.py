@@ -116,6 +116,10 @@ def calibrate_command(
     if unknown:
         raise fail_invalid(f"--fit {unknown[0]}: not one of {', '.join(FITS)}")
     _check_outputs(scenario, observations, output, plot)
+    if plot is not None:  # a missing [plot] extra is named before the fit, not after
+        from ..extras import require
+
+        require("matplotlib")
     ((path, sc),) = load_all([scenario], catalog)
     try:
         result = calibrate(sc, observations, fit or ["speed_limits"], units)

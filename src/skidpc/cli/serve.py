@@ -51,6 +51,10 @@ def serve_command(
     import threading
 
     from .. import __version__
+    from ..extras import require
+
+    require("uvicorn")  # the [web] extra named by its server before the app's imports
+    require("fastapi")
     from ..scenario import ScenarioError
     from ..web.app import create_app
     from ..web.middleware import allowed_hosts
