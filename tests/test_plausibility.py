@@ -234,3 +234,47 @@ def test_segment_columns_of_mixed_data_are_read_as_numbers_only() -> None:
     ]
     assert math.isnan(found[0].value) and found[1].value == 80.0
     assert us_only == 1
+
+
+def test_a_refused_file_in_the_other_units_gets_the_verdict_too() -> None:
+    """The SI example read as US units (its ``units`` line changed, or deleted) trips the
+    arch rule: a 12.192 "ft" log is too short for a 152.4 "in" hitch. The refusal keeps
+    its one problem and adds the units verdict as a note, naming the fields plausible only
+    in SI units (152.4 cm hitch, inside 25-380, but not inside 10-150 in)."""
+    text = (EXAMPLES / "cable_skidder_si.toml").read_text()
+    as_us = tomllib.loads(text.replace('units = "si"', 'units = "us"'))
+    without = tomllib.loads(text.replace('units = "si"', ""))
+    for raw, said in (
+        (as_us, 'although units = "us"'),
+        (without, "although the file gives no units (so US units)"),
+    ):
+        with pytest.raises(skidpc.ScenarioError) as refused:
+            skidpc.load(raw)
+        exc = refused.value
+        assert exc.count == 1
+        assert exc.problems[0].startswith("operation.log_length (12.192) is too short")
+        (note,) = exc.notes
+        assert exc.problems == [exc.problems[0], note]
+        assert note.startswith(f"note: this file's numbers look like SI units {said}: ")
+        assert "vehicle.hitch_height" in note and 'set units = "si"' in note
+        assert exc.report().splitlines()[0].endswith("(1 problem)")
+
+
+def test_a_refusal_in_its_own_units_has_no_note_and_odd_data_is_passed_over() -> None:
+    from skidpc.scenario.plausible import refusal_note
+
+    raw = tomllib.loads((EXAMPLES / "cable_skidder.toml").read_text())
+    raw["operation"]["log_length"] = 1.0  # the US file's own rule refusal, no verdict
+    with pytest.raises(skidpc.ScenarioError) as refused:
+        skidpc.load(raw)
+    assert refused.value.notes == []
+    assert all(not p.startswith("note:") for p in refused.value.problems)
+    for odd in (
+        None,
+        [],
+        {"units": "metric"},
+        {"vehicle": "x", "operation": [1], "segment": {"a": 1}},
+        {"vehicle": {"hitch_height": 10**400, "gears": [1, {"speed": float("nan")}]}},
+        {"segment": [None, {"distance": True}, {"cone_index": "soft"}]},
+    ):
+        assert refusal_note(odd) is None

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import math
 import re
-from collections.abc import Iterable, Mapping
+from collections.abc import Iterable, Mapping, Sequence
 from typing import Any, get_args, get_origin
 
 from pydantic import BaseModel
@@ -73,16 +73,23 @@ class ScenarioError(Exception):
 
     The lines are capped (:data:`MAX_PROBLEMS`, then "… and N more problems"); ``count``
     is the number of problems found (give it when ``problems`` is already capped).
+    ``notes`` ("note: ...") follow the problems as lines of their own, not counted.
     """
 
     def __init__(
-        self, source: str, problems: list[str], count: int | None = None, what: str = "scenario"
+        self,
+        source: str,
+        problems: list[str],
+        count: int | None = None,
+        what: str = "scenario",
+        notes: Sequence[str] = (),
     ):
         self.source = source
         self.what = what  # what the file is meant to be: "scenario", "sale unit"
-        real = [p for p in problems if not _is_more_line(p)]
+        real = [p for p in problems if not _is_more_line(p) and p not in notes]
         self.count = len(real) if count is None else max(count, len(real))
-        self.problems = capped([_clean_line(p) for p in real], self.count)
+        self.notes = list(notes)
+        self.problems = capped([_clean_line(p) for p in real], self.count) + self.notes
         super().__init__(f"{source}: " + "; ".join(self.problems))
 
     def report(self) -> str:

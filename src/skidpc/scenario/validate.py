@@ -105,7 +105,15 @@ def validate_scenario(raw: Any, source: str = "scenario") -> Scenario:
     An SI scenario must also be valid once converted to US units (the units the models
     compute in), so a file that loads also runs.
     """
-    sc = _validate(raw, source)
+    try:
+        sc = _validate(raw, source)
+    except ScenarioError as exc:
+        from .plausible import refusal_note
+
+        note = refusal_note(raw)  # numbers in the other unit system often trip a rule
+        if note is None or note in exc.notes:
+            raise
+        raise ScenarioError(exc.source, exc.problems, exc.count, exc.what, [note]) from None
     us_form(sc, source)
     return sc
 
