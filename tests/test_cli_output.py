@@ -52,8 +52,99 @@ def test_a_name_that_contradicts_the_format_is_refused(
 
 
 def test_a_format_the_command_cannot_write_is_refused(tmp_path: Path) -> None:
-    r = runner.invoke(app, ["mc", UNCERTAIN, "--draws", "50", "-o", str(tmp_path / "x.csv")])
-    assert r.exit_code == 2 and "not csv" in r.output
+    out = tmp_path / "x.xlsx"
+    r = runner.invoke(app, ["sensitivity", UNCERTAIN, "--method", "oat", "-o", str(out)])
+    assert r.exit_code == 2 and "not xlsx" in r.output
+    assert not out.exists()
+
+
+def test_mc_writes_csv_for_a_csv_name_with_the_json_numbers(tmp_path: Path) -> None:
+    """One row per statistic with its unit, then the failure probabilities: the same
+    numbers as the JSON of the same draws (seed 1)."""
+    import csv
+
+    args = ["mc", UNCERTAIN, "--draws", "60", "--seed", "1"]
+    out, js = tmp_path / "mc.csv", tmp_path / "mc.json"
+    r = runner.invoke(app, [*args, "-o", str(out)])
+    assert r.exit_code == 0, r.output
+    assert r.output.count(f"wrote {out}") == 1
+    rows = list(csv.DictReader(out.open()))
+    assert list(rows[0]) == [
+        "table", "segment", "quantity", "unit", "mean", "sd", "p5", "p50", "p95", "probability"
+    ]  # fmt: skip
+    assert runner.invoke(app, [*args, "-o", str(js)]).exit_code == 0
+    mc = json.loads(js.read_text())["mc"]
+    weight = next(r for r in rows if r["quantity"] == "turn_weight")
+    assert (weight["table"], weight["unit"]) == ("summary", "lb")
+    assert float(weight["mean"]) == mc["summary"]["turn_weight"]["mean"]
+    assert float(weight["p95"]) == mc["summary"]["turn_weight"]["p95"]
+    speed = next(r for r in rows if r["segment"] == "2" and r["quantity"] == "loaded.speed")
+    assert speed["unit"] == "mph"
+    assert float(speed["sd"]) == mc["segments"][1]["loaded"]["speed"]["sd"]
+    (everything,) = [r for r in rows if r["table"] == "failure" and r["quantity"] == "all"]
+    assert float(everything["probability"]) == mc["failure_probability"]
+    failures = [r for r in rows if r["table"] == "failure" and r["quantity"] != "all"]
+    assert len(failures) == len(mc["failures"])
+
+
+def test_in_si_the_mc_table_and_csv_put_m3_before_mbf_and_ccf(tmp_path: Path) -> None:
+    args = ["mc", UNCERTAIN, "--draws", "40", "--seed", "1", "--units", "si"]
+    r = runner.invoke(app, args, env={"COLUMNS": "120"})
+    assert r.exit_code == 0, r.output
+    lines = r.output.splitlines()
+    m3 = next(i for i, line in enumerate(lines) if "m³/hr" in line)
+    mbf = next(i for i, line in enumerate(lines) if "MBF/hr" in line)
+    assert m3 < mbf
+    out = tmp_path / "mc.csv"
+    assert runner.invoke(app, [*args, "-o", str(out)]).exit_code == 0
+    order = [line.split(",")[2] for line in out.read_text().splitlines()[1:8]]
+    assert order == [
+        "turn_weight", "turn_time", "production_m3_per_hour", "cost_per_m3",
+        "production_mbf_per_hour", "production_ccf_per_hour", "cost_per_mbf",
+    ]  # fmt: skip
+
+
+@pytest.mark.parametrize(
+    ("args", "units"),
+    [
+        (["rut", CABLE], {"segments": {"max_rut_depth": "in", "passes": "round trips"}}),
+        (["maxload", CABLE], {"max_load": {"turn_weight": "lb"}}),
+        (["mc", UNCERTAIN, "--draws", "30"], {"summary": {"turn_weight": "lb"}}),
+        (
+            ["sensitivity", UNCERTAIN, "--method", "oat"],
+            {
+                "output": {"production_mbf_per_hour": "MBF/hr"},
+                "inputs": {"operation.turn_weight": "lb", "segment[*].cone_index": "psi"},
+            },
+        ),
+    ],
+    ids=lambda a: a[0] if isinstance(a, list) else "",
+)
+def test_every_json_output_carries_the_version_the_file_and_the_units(
+    args: list[str], units: dict[str, dict[str, str]]
+) -> None:
+    from skidpc import __version__
+
+    r = runner.invoke(app, [*args, "--format", "json"])
+    assert r.exit_code == 0, r.output
+    data = json.loads(r.stdout)
+    assert list(data)[-3:] == ["skidpc_version", "source", "quantity_units"]
+    assert data["skidpc_version"] == __version__
+    assert data["source"] == args[1]
+    for table, fields in units.items():
+        for name, unit in fields.items():
+            assert data["quantity_units"][table][name] == unit
+
+
+def test_the_sensitivity_csv_carries_the_units_of_the_inputs_and_the_quantity() -> None:
+    r = runner.invoke(app, ["sensitivity", UNCERTAIN, "--method", "oat", "--format", "csv"])
+    assert r.exit_code == 0, r.output
+    lines = r.stdout.splitlines()
+    assert lines[0] == (
+        "input,input_unit,low,high,output_low,output_high,swing,quantity,quantity_unit"
+    )
+    weight = next(line.split(",") for line in lines if line.startswith("operation.turn_weight"))
+    assert weight[1] == "lb" and weight[-2:] == ["production_mbf_per_hour", "MBF/hr"]
 
 
 COMPARE = [
@@ -74,7 +165,7 @@ UNIT = str(EXAMPLES / "sale_unit" / "north_unit.toml")
         (["rut", CABLE], "round_trip,segment_1_rut_in"),
         (COMPARE, "quantity,unit,cable-skidder-jd-640-class"),
         (["unit", UNIT], "name,ok,volume_mbf"),
-        (["sensitivity", UNCERTAIN, "--method", "oat"], "input,low,high"),
+        (["sensitivity", UNCERTAIN, "--method", "oat"], "input,input_unit,low,high"),
     ],
     ids=lambda a: a[0] if isinstance(a, list) else "",
 )

@@ -433,6 +433,29 @@ def test_unit_volume_weighted(tmp_path: Path) -> None:
     assert data["cost_per_unit"] != pytest.approx((42.5788773992 + 63.6902873268) / 2, rel=1e-3)
 
 
+def test_an_si_unit_counts_its_volume_in_m3(tmp_path: Path) -> None:
+    """``units = "si"`` without ``volume_unit``: the volumes are m³ and the production per
+    m³ comes from the CCF figure (the cases give weight_per_ccf, not weight_per_m3):
+    4.4623064677 CCF/hr (twice the 2.2311532338 MBF/hr at 2 CCF per MBF of weight) ×
+    2.8316846592 m³/CCF = 12.6358 m³/hr for the cable skidder."""
+    path = write_unit(tmp_path)
+    unit = json.loads(path.read_text())
+    del unit["volume_unit"]
+    unit["units"] = "si"
+    path.write_text(json.dumps(unit))
+    r = invoke("unit", str(path), "--format", "json")
+    assert r.exit_code == 0, r.output
+    data = json.loads(r.output)
+    assert data["volume_unit"] == "m3"
+    cable = 2 * 2.2311532338 * 2.8316846592  # m³/hr
+    forwarder = 2 * 2.3551471707 * 2.8316846592
+    hours = 220 / cable + 80 / forwarder
+    assert data["total_hours"] == pytest.approx(hours, rel=1e-9)
+    table = invoke("unit", str(path), env={"COLUMNS": "120"})
+    assert "Volume (m³)" in table.output and "$/m³" in table.output
+    assert "MBF" not in table.output
+
+
 def test_unit_xlsx(tmp_path: Path) -> None:
     out = tmp_path / "sale.xlsx"
     r = invoke("unit", str(write_unit(tmp_path)), "-o", str(out))

@@ -490,6 +490,8 @@ def test_mc_command_outputs(tmp_path: Path) -> None:
     assert done.exit_code == 0, done.output
     got = json.loads(done.stdout)
     api = monte_carlo(skidpc.load_uncertain(path), 500, seed=3).to_dict()
+    assert "source" not in api  # the library's result knows no file; the command's names it
+    assert got.pop("source") == str(path)
     assert got == json.loads(json.dumps(api))
     table = runner.invoke(app, ["mc", str(path), "--draws", "200"])
     assert table.exit_code == 0 and "Failure probability" in table.stdout

@@ -86,7 +86,9 @@ def test_rut_curve(client: TestClient) -> None:
     # The JSON of 'skidpc rut --format json', with the run's result JSON beside it.
     out = CliRunner().invoke(cli, ["rut", str(CASES / "forwarder_us.toml"), "--format", "json"])
     assert out.exit_code == 0, out.output
-    assert {k: v for k, v in body.items() if k != "result"} == json.loads(out.stdout)
+    command = json.loads(out.stdout)
+    assert command.pop("source") == str(CASES / "forwarder_us.toml")  # the page has no file
+    assert {k: v for k, v in body.items() if k != "result"} == command
     assert body["rut_unit"] == "in"
     assert body["result"] == run(validate_scenario(raw)).to_dict()
 

@@ -105,4 +105,60 @@ def sensitivity_csv(data: Mapping[str, Any]) -> str:
         for key, value in row.items():
             if key not in columns and not isinstance(value, Mapping | list):
                 columns.append(key)
-    return _csv(columns, ([row.get(c) for c in columns] for row in inputs))
+    # the units (the JSON's quantity_units): the input's values' (OAT's low and high) and
+    # the quantity's (its outputs and swing; Morris' mu* and sigma)
+    units = data.get("quantity_units", {})
+    output = data["sensitivity"]["output"]
+    output_unit = units.get("output", {}).get(output, "")
+    input_units = units.get("inputs", {})
+    header = [columns[0], "input_unit", *columns[1:], "quantity", "quantity_unit"]
+    return _csv(
+        header,
+        (
+            [row.get(columns[0]), input_units.get(row["input"], "")]
+            + [row.get(c) for c in columns[1:]]
+            + [output, output_unit]
+            for row in inputs
+        ),
+    )
+
+
+def mc_csv(data: Mapping[str, Any]) -> str:
+    """The Monte Carlo result (``MonteCarloResult.to_dict()``): one row per statistic
+    (``table`` ``summary`` or ``segment``, with the segment's index; quantities of a
+    segment as ``loaded.speed``), its unit, mean, sd, p5, p50 and p95 over the successful
+    draws; then the failure probabilities (``table`` ``failure``: all draws, then by code
+    and segment)."""
+    mc = data["mc"]
+    units = data.get("quantity_units", {})
+    header = ["table", "segment", "quantity", "unit", "mean", "sd", "p5", "p50", "p95"]
+    header.append("probability")
+    stats = ("mean", "sd", "p5", "p50", "p95")
+    rows: list[list[Any]] = []
+
+    def add(table: str, segment: Any, name: str, unit: str, s: Mapping[str, Any] | None) -> None:
+        rows.append([table, segment, name, unit, *(None if s is None else s[k] for k in stats)])
+        rows[-1].append(None)
+
+    from .uncertainty.montecarlo import summary_order
+
+    for name in summary_order(list(mc["summary"]), data["units"]):
+        add("summary", None, name, units.get("summary", {}).get(name, ""), mc["summary"][name])
+    seg_units = units.get("segments", {})
+    for seg in mc["segments"]:
+        for direction in ("loaded", "unloaded"):
+            for name, s in seg[direction].items():
+                key = f"{direction}.{name}"
+                add("segment", seg["index"], key, seg_units.get(key, ""), s)
+        add(
+            "segment",
+            seg["index"],
+            "rut_passes",
+            seg_units.get("rut_passes", ""),
+            seg["rut_passes"],
+        )
+    rows.append(["failure", None, "all", "", *([None] * len(stats)), mc["failure_probability"]])
+    for f in mc["failures"]:
+        rows.append(["failure", f["segment"], f["code"], "", *([None] * len(stats))])
+        rows[-1].append(f["probability"])
+    return _csv(header, rows)

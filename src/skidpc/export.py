@@ -88,15 +88,23 @@ def rut_curve_data(
     curves: Sequence[np.ndarray],
     limits: Sequence[float],
     arrays: bool = False,
+    source: str | None = None,
 ) -> dict[str, Any]:
     """The rut curves as the JSON of ``skidpc rut --format json``; ``arrays``: each curve
-    a NumPy array (for :func:`skidpc.writers.array_json`), else a list."""
+    a NumPy array (for :func:`skidpc.writers.array_json`), else a list; ``source``: the
+    scenario's file (default the result's). The ``not_finite`` diagnostics say why a
+    number is null (the key appears only then)."""
+    from .results import provenance
+    from .units import PLAIN_UNITS
+
     assert result.rut is not None
     if arrays:
         curves = [np.ascontiguousarray(c, dtype=float) for c in curves]
+    rut_unit = label("machine_length", result.units)
+    nulls = [d.model_dump() for d in result.diagnostics if d.code == "not_finite"]
     return {
         "units": result.units,
-        "rut_unit": label("machine_length", result.units),
+        "rut_unit": rut_unit,
         "segments": [
             {
                 "index": r.index,
@@ -107,6 +115,17 @@ def rut_curve_data(
             }
             for r, c in zip(result.rut, curves, strict=True)
         ],
+        **({"diagnostics": nulls} if nulls else {}),
+        **provenance(
+            {
+                "segments": {
+                    "max_rut_depth": rut_unit,
+                    "passes": PLAIN_UNITS["passes"],
+                    "rut_depth_after_round_trip": rut_unit,
+                }
+            },
+            result.source if source is None else source,
+        ),
     }
 
 
@@ -357,7 +376,9 @@ SUMMARY_HEADERS = [
 
 def _unit_sheet(ws: Worksheet, unit: Any) -> None:
     """Sale unit: volume-weighted production and cost (see :mod:`skidpc.sale_unit`)."""
-    vu = unit.volume_unit.upper()
+    from .units import VOLUME_LABELS
+
+    vu = VOLUME_LABELS[unit.volume_unit]
     ws.append(["Sale unit", unit.title])
     ws.append([])
     _header(

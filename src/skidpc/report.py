@@ -332,7 +332,9 @@ def comparison_table(comparison: Comparison, title: str) -> Table:
 
 def sale_unit_table(unit: SaleUnitResult, title: str) -> Table:
     """Each trail of a sale unit, then the unit's volume-weighted totals."""
-    vu = unit.volume_unit.upper()
+    from .units import VOLUME_LABELS
+
+    vu = VOLUME_LABELS[unit.volume_unit]
     table = Table(title=f"Sale unit: {title}", title_justify="left")
     for col in ("Trail", f"Volume ({vu})", f"{vu}/hr", "Hours", "Cost ($)", f"$/{vu}"):
         table.add_column(col, justify="left" if col == "Trail" else "right")
@@ -446,7 +448,7 @@ def mc_render(result: MonteCarloResult, source: str = "") -> Group:
     """A Monte Carlo result (:class:`skidpc.uncertainty.MonteCarloResult`) for a console:
     the distributions, the failure probability by code and segment, the summary's and
     the segments' statistics."""
-    from .uncertainty.montecarlo import summary_label
+    from .uncertainty.montecarlo import summary_label, summary_order
 
     head = Text(
         f"{result.title or source}\nMonte Carlo: {result.draws:,} draws, seed {result.seed}, "
@@ -466,7 +468,8 @@ def mc_render(result: MonteCarloResult, source: str = "") -> Group:
     summary = Table(title="Summary over the successful draws", title_justify="left")
     for col in ("Quantity", "Unit", "Mean", "SD", "P5", "P50", "P95"):
         summary.add_column(col, justify="left" if col in ("Quantity", "Unit") else "right")
-    for name, stats in result.summary.items():
+    for name in summary_order(list(result.summary), result.units):
+        stats = result.summary[name]
         title, unit, dec = summary_label(name, result.units)
         summary.add_row(title, unit, *_stat_cells(stats, wood_decimals(unit, dec)))
     parts += [summary, _mc_segments(result)]

@@ -60,6 +60,24 @@ def _copied(obj: Any, values: dict[str, Any]) -> Any:
     return m
 
 
+def provenance(
+    quantity_units: dict[str, dict[str, str]], source: str | None = None
+) -> dict[str, Any]:
+    """The keys each JSON output ends with (additions to the contract, never renames):
+    ``skidpc_version``, ``source`` (the scenario's file, when known) and
+    ``quantity_units`` (the unit of every quantity, per table of the output)."""
+    data: dict[str, Any] = {"skidpc_version": VERSION}
+    if source is not None:
+        data["source"] = source
+    data["quantity_units"] = quantity_units
+    return data
+
+
+def units_table(model: Any, names: Iterable[str], system: UnitSystem) -> dict[str, str]:
+    """``{field: unit}`` of the fields ``names`` of a result table that have a unit."""
+    return {n: u for n in names if (u := unit_of(model, n, system)) is not None}
+
+
 _FACTORS: dict[UnitSystem, dict[str, float]] = {}
 
 
@@ -262,7 +280,7 @@ class LimitedWheeledDirection(WheeledDirection):
 
 
 class BrakedWheeledDirection(WheeledDirection):
-    """A wheeled direction with the braking analysis of extensions.md C-2 (present only
+    """A wheeled direction with the braking analysis of C-2 in the model reference (present only
     when the scenario gives ``operation.stopping_distance``)."""
 
     UNITS: ClassVar[dict[str, str]] = {
@@ -397,8 +415,9 @@ class SegmentMaxLoad(Quantities):
 
 
 class MaxLoad(Quantities):
-    """The maximum load for the conditions, extensions.md C-3: the trail's largest feasible
-    turn weight, the constraint and segment that bind it, and each segment's own."""
+    """The maximum load for the conditions (C-3 of the model reference, ``docs/model.md``):
+    the trail's largest feasible turn weight, the constraint and segment that bind it, and
+    each segment's own."""
 
     UNITS: ClassVar[dict[str, str]] = {"turn_weight": "mass", "min_turn_weight": "mass"}
     turn_weight: float | None
@@ -408,6 +427,16 @@ class MaxLoad(Quantities):
     contiguous: bool
     segments: list[SegmentMaxLoad]
     summary: Summary | None
+
+    def quantity_units(self, system: UnitSystem) -> dict[str, dict[str, str]]:
+        """The unit of every quantity of ``skidpc maxload``'s JSON in ``system``: the
+        trail's maximum (``max_load``), each segment's (``segments``) and the summary at
+        the maximum load (``summary``)."""
+        return {
+            "max_load": units_table(MaxLoad, MaxLoad.model_fields, system),
+            "segments": units_table(SegmentMaxLoad, SegmentMaxLoad.model_fields, system),
+            "summary": units_table(Summary, Summary.model_fields, system),
+        }
 
     def converted(self, system: UnitSystem) -> Self:
         out = super().converted(system)
@@ -475,7 +504,7 @@ class RunResult(BaseModel):
         system = self.units
 
         def table(model: Any, names: Any) -> dict[str, str]:
-            return {n: u for n in names if (u := unit_of(model, n, system)) is not None}
+            return units_table(model, names, system)
 
         segments = table(SegmentResult, SEGMENT_FIELDS)
         if self.segments:
@@ -547,11 +576,12 @@ class RunResult(BaseModel):
     def _additions(self) -> dict[str, Any]:
         """The keys after the model's own (additions, never renames): the version, the
         file and every quantity's unit."""
-        data: dict[str, Any] = {"skidpc_version": VERSION}
-        if self._source is not None:
-            data["source"] = self._source
-        data["quantity_units"] = self.quantity_units()
-        return data
+        return provenance(self.quantity_units(), self._source)
+
+    @property
+    def source(self) -> str | None:
+        """The scenario's file, when the result was made from one (the command line's)."""
+        return self._source
 
     def to_dict(self) -> dict[str, Any]:
         """The contract's result object (JSON-ready, non-finite numbers as null)."""

@@ -28,12 +28,13 @@ from .scenario import (
     validate_scenario,
 )
 from .trail import Trail
+from .units import M3_PER_CCF
 
 
 class UnitTrail(StrictModel):
     scenario: str | None = Field(None, description="scenario file, relative to the unit file")
     inline: dict[str, Any] | None = Field(None, description="an inline scenario")
-    volume: float = Field(gt=0, description="volume this trail serves [MBF or CCF]")
+    volume: float = Field(gt=0, description="volume this trail serves [MBF, CCF or m³]")
     name: str = ""
 
     @model_validator(mode="after")
@@ -46,8 +47,16 @@ class UnitTrail(StrictModel):
 class SaleUnitFile(StrictModel):
     title: str = ""
     units: Literal["us", "si"] | None = None
-    volume_unit: Literal["mbf", "ccf"] = "mbf"
+    volume_unit: Literal["mbf", "ccf", "m3"] = "mbf"  # m3 when units = "si" gives none
     trail: list[UnitTrail] = Field(min_length=1)
+
+    @model_validator(mode="before")
+    @classmethod
+    def _volume_unit_of_si(cls, data: Any) -> Any:
+        """An SI sale unit counts its volume in m³ unless it says otherwise."""
+        if isinstance(data, dict) and data.get("units") == "si" and "volume_unit" not in data:
+            return {**data, "volume_unit": "m3"}
+        return data
 
 
 @dataclass(frozen=True)
@@ -174,12 +183,21 @@ def analyse_unit(unit: SaleUnitFile, scenarios: list[tuple[str, Any]]) -> SaleUn
         s = result.summary
         rate = None
         if s is not None:
-            rate = (
-                s.production_mbf_per_hour
-                if unit.volume_unit == "mbf"
-                else s.production_ccf_per_hour
-            )
+            rate = _rate(s, unit.volume_unit)
         hours = t.volume / rate if rate else None
         cost = hours * sc.operation.operating_cost if hours is not None else None
         rows.append(UnitTrailResult(name, t.volume, trail, rate, hours, cost))
     return SaleUnitResult(unit.title, unit.volume_unit, rows)
+
+
+def _rate(summary: Any, volume_unit: str) -> float | None:
+    """Production per hour in ``volume_unit``; per m³ from the CCF figure (1 CCF =
+    2.8317 m³) when the scenario gives no ``weight_per_m3``, as an SI summary does."""
+    if volume_unit == "mbf":
+        return summary.production_mbf_per_hour
+    if volume_unit == "ccf":
+        return summary.production_ccf_per_hour
+    if summary.production_m3_per_hour is not None:
+        return summary.production_m3_per_hour
+    ccf = summary.production_ccf_per_hour
+    return None if ccf is None else ccf * M3_PER_CCF

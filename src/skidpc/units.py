@@ -85,6 +85,10 @@ UNIT_LABELS: dict[str, tuple[str, str]] = {
 }
 
 
+#: The label of a sale unit's volume unit (``volume_unit``) in tables and workbooks.
+VOLUME_LABELS = {"mbf": "MBF", "ccf": "CCF", "m3": "m³"}
+
+
 #: pint's factors of the conversions the scenario and result units need, as pint computes
 #: them (``float(Q_(1.0, source).to(target).magnitude)``), so that a run in SI does not
 #: import pint and build its registry (0.5 s on every SI command). tests/test_units.py

@@ -51,9 +51,12 @@ def maxload_command(
     except MaxLoadBudgetError as exc:  # refused before anything is evaluated
         raise fail_invalid(f"{path}: {exc.problems[0]}") from None
     if fmt == "json":
+        from ..results import provenance
         from ..writers import json_text
 
-        emit(json_text({"units": system, **found.model_dump()}, allow_nan=True) + "\n", output)
+        data = {"units": system, **found.model_dump()}
+        data.update(provenance(found.quantity_units(system), str(path)))
+        emit(json_text(data, allow_nan=True) + "\n", output)
     elif fmt == "csv":
         from ..csv_tables import max_load_csv
 

@@ -230,10 +230,7 @@ def rut_command(
         from ..export import rut_curve_data
         from ..writers import array_json_pieces
 
-        data = rut_curve_data(result, curves, limits, arrays=True)
-        nulls = [d.model_dump() for d in result.diagnostics if d.code == "not_finite"]
-        if nulls:  # why a number is null (the key appears only then)
-            data["diagnostics"] = nulls
+        data = rut_curve_data(result, curves, limits, arrays=True, source=str(path))
         emit(array_json_pieces(data, "segments", newline=True), output)
     elif fmt == "csv":
         from ..export import rut_curve_csv

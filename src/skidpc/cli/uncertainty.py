@@ -1,10 +1,11 @@
-"""``skidpc mc`` (Monte Carlo) and ``skidpc sensitivity`` (planning.md §2–3).
+"""``skidpc mc`` (Monte Carlo) and ``skidpc sensitivity`` (``docs/uncertainty.md``).
 
 NumPy, SciPy, SALib, rich, openpyxl and matplotlib are imported inside the commands.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import sys
 import time
 from pathlib import Path
@@ -34,7 +35,7 @@ if TYPE_CHECKING:  # pragma: no cover
     from ..uncertainty import UncertainScenario
 
 
-McFormat = Literal["table", "json", "xlsx"]
+McFormat = Literal["table", "json", "csv", "xlsx"]
 Method = Literal["sobol", "morris", "oat"]
 
 
@@ -112,7 +113,9 @@ def mc_command(
     units: OutputUnitsOption = None,
     fmt: Annotated[
         McFormat | None,
-        typer.Option("--format", help="table, json or xlsx (default: xlsx when -o ends in .xlsx)."),
+        typer.Option(
+            "--format", help="table, json, csv or xlsx (default: what -o's name ends in)."
+        ),
     ] = None,
     output: OutputOption = None,
     plot: PlotOption = None,
@@ -125,7 +128,7 @@ def mc_command(
     from .files import check_files
 
     check_files([file], [("-o", output), ("--plot", plot)])
-    fmt = output_format(fmt, output, ("table", "json", "xlsx"))  # type: ignore[assignment]
+    fmt = output_format(fmt, output, ("table", "json", "csv", "xlsx"))  # type: ignore[assignment]
     if fmt == "xlsx" and (output is None or output.suffix.lower() != ".xlsx"):
         raise fail_invalid("--format xlsx needs -o FILE.xlsx")
     _check_plot(plot)
@@ -139,12 +142,17 @@ def mc_command(
         raise fail_invalid(f"{file}: {'; '.join(exc.problems)}") from None
     finally:
         bar.close()
+    result = dataclasses.replace(result, source=str(file))
     if plot is not None:
         from ..plotting import plot_mc
 
         _write(lambda out: plot_mc(result, out), plot)
     if fmt == "json":
         emit(result.to_json() + "\n", output)
+    elif fmt == "csv":
+        from ..csv_tables import mc_csv
+
+        emit(mc_csv(result.to_dict()), output)
     elif fmt == "xlsx":
         from ..export import write_mc_workbook
 
@@ -218,6 +226,7 @@ def sensitivity_command(
         )
     except ScenarioError as exc:
         raise fail_invalid("\n".join(f"{file}: {p}" for p in exc.problems)) from None
+    result = dataclasses.replace(result, source=str(file))
     if plot is not None:
         from ..plotting import plot_sensitivity
 

@@ -1,4 +1,4 @@
-"""Monte Carlo over a scenario's distributions (planning.md §2): ``skidpc.monte_carlo``.
+"""Monte Carlo over a scenario's distributions: ``skidpc.monte_carlo`` (``skidpc mc``).
 
 Every draw is a full analysis through the array path: the draws of a chunk (2,000 by
 default, fewer on a trail of more than 50 segments: at most :data:`CHUNK_CELLS` draws ×
@@ -69,6 +69,19 @@ def summary_label(name: str, units: UnitSystem) -> tuple[str, str, int]:
     """(name, unit, decimals) of a summary field for tables and charts."""
     title, unit, decimals = SUMMARY_LABELS.get(name, (name, "", 4))
     return title, label("mass", units) if unit == "mass" else unit, decimals
+
+
+_PER_M3 = ("production_m3_per_hour", "cost_per_m3")
+
+
+def summary_order(names: list[str], units: UnitSystem) -> list[str]:
+    """The summary fields in the order the tables show them: in SI, production and cost
+    per m³ before those per MBF and CCF (as ``skidpc run`` shows them), in US after."""
+    if units != "si":
+        return list(names)
+    rest = [n for n in names if n not in _PER_M3]
+    first = next((i for i, n in enumerate(rest) if "mbf" in n or "ccf" in n), len(rest))
+    return rest[:first] + [n for n in _PER_M3 if n in names] + rest[first:]
 
 
 @dataclass(frozen=True)
@@ -423,7 +436,7 @@ class SegmentStats:
 @dataclass(frozen=True)
 class MonteCarloResult:
     """The outcome of :func:`monte_carlo` (output units); ``to_dict()`` is the JSON of
-    planning.md §2 (``{"units", "title", "distributions", "mc": {...}}``)."""
+    ``skidpc mc`` (``{"units", "title", "distributions", "mc": {...}}``)."""
 
     units: UnitSystem
     title: str
@@ -436,6 +449,22 @@ class MonteCarloResult:
     segments: list[SegmentStats]
     samples: dict[str, FloatArray] = field(repr=False)
     outcome: Outcome = field(repr=False)
+    #: The scenario's file, when the draws were made from one (the command line's).
+    source: str | None = None
+
+    def quantity_units(self) -> dict[str, dict[str, str]]:
+        """The unit of every quantity of the JSON's statistics (``mean``, ``sd`` and the
+        percentiles are in their quantity's unit): ``summary`` and ``segments``."""
+        from ..results import Summary, WheeledDirection, units_table
+        from ..units import PLAIN_UNITS
+
+        segments = {
+            f"{direction}.{name}": unit
+            for direction in ("loaded", "unloaded")
+            for name, unit in units_table(WheeledDirection, DIRECTION_FIELDS, self.units).items()
+        }
+        segments["rut_passes"] = PLAIN_UNITS["passes"]
+        return {"summary": units_table(Summary, self.summary, self.units), "segments": segments}
 
     def to_dict(self) -> dict[str, Any]:
         mc = {
@@ -451,6 +480,7 @@ class MonteCarloResult:
             "title": self.title,
             "distributions": self.distributions.to_dict(),
             "mc": mc,
+            **_provenance(self.quantity_units(), self.source),
         }
 
     def to_json(self, indent: int | None = 2) -> str:
@@ -592,3 +622,9 @@ def monte_carlo(
         samples=samples,
         outcome=o,
     )
+
+
+def _provenance(quantity_units: dict[str, dict[str, str]], source: str | None) -> dict[str, Any]:
+    from ..results import provenance
+
+    return provenance(quantity_units, source)

@@ -1,4 +1,4 @@
-"""Which input matters (planning.md §3): ``skidpc.sensitivity``.
+"""Which input matters: ``skidpc.sensitivity`` (``skidpc sensitivity``).
 
 The inputs are the scenario's distribution fields (with ``correlate_segments``, one
 input per segment field). Every method works in probability space: an input is its
@@ -80,6 +80,27 @@ class SensitivityResult:
     failure_share: float
     inputs: list[SensitivityRow]
     note: str | None = field(default=None)
+    #: The scenario's file, when the samples were drawn from one (the command line's).
+    source: str | None = None
+
+    def quantity_units(self) -> dict[str, dict[str, str]]:
+        """The unit of the quantity (``output``; the ``base``, the tornado's outputs and
+        swings are in it) and of each input's values (the tornado's ``low``/``high``)."""
+        from ..results import Summary, units_table
+        from ..scenario import FIELD_QUANTITIES
+        from ..scenario.paths import parse_path
+        from ..units import label
+
+        inputs = {}
+        for row in self.inputs:
+            try:
+                fp = parse_path(row.input)
+            except ScenarioError:  # not a field's path (none is, of a sensitivity)
+                continue
+            kind = FIELD_QUANTITIES.get((fp.section, fp.field))
+            if kind is not None and label(kind, self.units):
+                inputs[row.input] = label(kind, self.units)
+        return {"output": units_table(Summary, [self.output], self.units), "inputs": inputs}
 
     def to_dict(self) -> dict[str, Any]:
         return {
@@ -94,6 +115,7 @@ class SensitivityResult:
                 "note": self.note,
                 "inputs": [r.to_dict() for r in self.inputs],
             },
+            **_provenance(self.quantity_units(), self.source),
         }
 
     def to_json(self, indent: int | None = 2) -> str:
@@ -297,3 +319,9 @@ def sensitivity(
         inputs=rows,
         note=note,
     )
+
+
+def _provenance(quantity_units: dict[str, dict[str, str]], source: str | None) -> dict[str, Any]:
+    from ..results import provenance
+
+    return provenance(quantity_units, source)
