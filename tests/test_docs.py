@@ -194,10 +194,19 @@ def test_every_python_session_prints_what_the_page_shows(
 
 
 #: Names of sources that are not in the repository (cited by the project's history).
-UNPUBLISHED = ("extensions.md", "scenario-format.md", "model notes", "model-notes", "../shared")
+UNPUBLISHED = (
+    "extensions.md",
+    "scenario-format.md",
+    "planning.md",
+    "model notes",
+    "model-notes",
+    "the notes",
+    "the rulings",
+    "../shared",
+)
 #: Pages of others still to be changed: (page, citation). The test fails when one is gone
 #: (take it off the list).
-PENDING = {("docs/web.md", "extensions.md")}
+PENDING: set[tuple[str, str]] = set()
 
 
 def test_the_guide_cites_only_what_the_repository_has() -> None:

@@ -121,7 +121,8 @@ def _rut_curves(scenario: Scenario, units: UnitSystem, round_trips: int) -> Any:
 
 
 def max_load(scenario: Scenario, units: UnitSystem | None = None) -> MaxLoad:
-    """The maximum load for the conditions (extensions.md C-3) in ``units`` (default: the
+    """The maximum load for the conditions (C-3 of the model reference, ``docs/model.md``;
+    one of the SkidPC 2000 thesis's future extensions) in ``units`` (default: the
     scenario's), with the scenario's ``[max_load]`` limits or their defaults: the trail's
     largest feasible turn weight, what binds it and where, and each segment's own."""
     from .analysis.maxload import max_load as search

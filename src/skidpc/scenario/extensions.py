@@ -1,4 +1,4 @@
-"""The tables of the thesis's extensions (extensions.md, Part C): ``[model]``,
+"""The tables of the thesis's extensions (Part C of the model reference): ``[model]``,
 ``[vehicle.brakes]``, ``[vehicle.bogie_tracks]`` and ``[max_load]``.
 
 Every table is optional and every field opt-in: a scenario without them gives SkidPC

@@ -1,4 +1,4 @@
-"""Uncertainty and sensitivity (planning.md §1–3): distributions in a scenario, Monte
+"""Uncertainty and sensitivity (``docs/uncertainty.md``): distributions in a scenario, Monte
 Carlo through the array path, and Sobol, Morris and one-at-a-time sensitivity.
 
 - :func:`load_uncertain` — a file (or mapping) as an :class:`UncertainScenario`: the

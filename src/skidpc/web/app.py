@@ -139,7 +139,8 @@ def create_app(
         title="skidpc",
         version=__version__,
         description="Mobility, production and rut depth of ground-based logging machines. "
-        "Scenario and result JSON as in the scenario-format contract.",
+        "Scenario and result JSON as the user guide describes them (docs/scenario.md, "
+        "docs/results.md).",
         lifespan=lifespan,
     )
     app.state.analyses = pool
@@ -275,7 +276,7 @@ def register_runs(app: FastAPI, pool: Analyses) -> None:
         openapi_extra=SCENARIO,
     )
     async def api_maxload(request: Request, units: Units | None = None) -> Response:
-        """The ``max_load`` JSON of ``skidpc run`` (extensions.md C-3) for the scenario,
+        """The ``max_load`` JSON of ``skidpc run`` (C-3 of the model reference) for the scenario,
         in its units (or ``units``): the trail's maximum turn weight, the binding
         constraint and segment, the minimum turn weight, ``contiguous``, each segment's
         own maximum and the summary at the maximum. The scenario's ``[max_load]`` table
