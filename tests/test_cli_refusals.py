@@ -66,3 +66,27 @@ def test_profile_refuses_more_segments_than_a_scenario_holds(tmp_path: Path) -> 
     done = runner.invoke(app, [*args, "-o", str(out)])
     assert done.exit_code == 2 and not out.exists()
     assert "more than a scenario may hold (10,000)" in done.output
+
+
+def test_many_bad_segments_give_each_line_once_in_order_and_the_count() -> None:
+    """10,000 segments with five bad fields each: 50,000 problems, shown as the first
+    lines in order and "… and N more" (each line made once; they were compared as a list,
+    17 s of CPU for this refusal, now about 1 s)."""
+    import tomllib
+
+    import skidpc
+
+    from .conftest import EXAMPLES
+
+    raw = tomllib.loads((EXAMPLES / "cable_skidder.toml").read_text())
+    bad = {"distance": -1, "slope": 500, "cone_index": -5, "slash": -1, "max_rut_depth": -1}
+    raw["segment"] = [dict(bad) for _ in range(10_000)]
+    with pytest.raises(skidpc.ScenarioError) as refused:
+        skidpc.load(raw)
+    exc = refused.value
+    assert exc.count == 50_000
+    assert exc.problems[0] == "segment[1].distance = -1: Input should be greater than 0"
+    assert exc.problems[1].startswith("segment[1].slope = 500: ")
+    assert exc.problems[5].startswith("segment[2].distance = -1: ")
+    assert len(set(exc.problems)) == len(exc.problems)
+    assert exc.problems[-1].startswith("… and ")

@@ -24,12 +24,9 @@ US_FORM_NOTE = " (once converted to US units)"
 
 
 def _problems(exc: ValidationError, raw: Mapping[str, Any]) -> list[str]:
-    problems: list[str] = []
-    for err in exc.errors():
-        line = describe_error(err, raw)
-        if line not in problems:
-            problems.append(line)
-    return problems
+    # each line once, in order (a dict: 50,000 errors of 10,000 bad segments compared
+    # with a list were 17 s)
+    return list(dict.fromkeys(describe_error(err, raw) for err in exc.errors()))
 
 
 def _checked(
