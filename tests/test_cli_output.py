@@ -269,3 +269,43 @@ def test_a_title_and_a_file_name_print_as_written(
         assert _words(shown) in _words(Path("out.txt").read_text())
         r = runner.invoke(app, [command, name, "--format", "table"])
         assert r.exit_code == 0 and _words(shown) in _words(r.output)
+
+
+@pytest.mark.parametrize(
+    ("args", "first"),
+    [(["schema"], "{"), (["vehicles", "show", "cable-skidder-jd-640-class"], "# Cable skidder")],
+    ids=["schema", "vehicles show"],
+)
+def test_schema_and_vehicles_show_write_their_output_with_o(
+    tmp_path: Path, args: list[str], first: str
+) -> None:
+    out = tmp_path / "out.txt"
+    r = runner.invoke(app, [*args, "-o", str(out)])
+    assert r.exit_code == 0, r.output
+    assert r.output.count(f"wrote {out}") == 1
+    assert out.read_text().startswith(first)
+    assert out.read_text() == runner.invoke(app, args).stdout
+
+
+def test_british_spellings_of_a_field_and_a_kind_are_answered() -> None:
+    """``metres`` (BRITISH: distance) and ``rubber_tyred_skidder`` (tyre → tire)."""
+    import tomllib
+
+    import skidpc
+
+    raw = tomllib.loads((EXAMPLES / "cable_skidder.toml").read_text())
+    raw["segment"][0]["metres"] = raw["segment"][0].pop("distance")
+    with pytest.raises(skidpc.ScenarioError) as refused:
+        skidpc.load(raw)
+    assert refused.value.problems[1].startswith(
+        "segment[1].metres: unknown field 'metres'; did you mean 'distance'? (allowed: "
+    )
+    raw = tomllib.loads((EXAMPLES / "cable_skidder.toml").read_text())
+    raw["vehicle"]["kind"] = "rubber_tyred_skidder"
+    with pytest.raises(skidpc.ScenarioError) as refused:
+        skidpc.load(raw)
+    assert refused.value.problems == [
+        "vehicle.kind = 'rubber_tyred_skidder': unknown vehicle kind; did you mean "
+        "'rubber_tired_skidder'?; allowed: tracked_skidder, rubber_tired_skidder, forwarder, "
+        "clambunk_skidder"
+    ]

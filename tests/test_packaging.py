@@ -253,6 +253,29 @@ def dist(tmp_path_factory: pytest.TempPathFactory) -> Path:
     return out
 
 
+def test_the_sdist_holds_what_its_tests_read(dist: Path) -> None:
+    """The tests the sdist ships read the examples, the guide and the benchmarks: they
+    are in it, with the citation and the changelog (MANIFEST.in)."""
+    import tarfile
+
+    (sdist,) = dist.glob("skidpc-*.tar.gz")
+    with tarfile.open(sdist) as tar:
+        names = {n.split("/", 1)[1] for n in tar.getnames() if "/" in n}
+    for name in (
+        "examples/cable_skidder.toml",
+        "examples/uncertain/cable_skidder_uncertain.toml",
+        "docs/model.md",
+        "mkdocs.yml",
+        "benchmarks/fuzz.py",
+        "tests/conftest.py",
+        "tests/cases/cable_skidder_us.toml",
+        "CITATION.cff",
+        "CHANGELOG.md",
+    ):
+        assert name in names, name
+    assert not any("__pycache__" in n for n in names)
+
+
 def test_wheel_and_sdist_pass_twine_check(dist: Path) -> None:
     files = sorted(dist.glob("skidpc-*"))
     assert sorted(f.suffix for f in files) == [".gz", ".whl"]

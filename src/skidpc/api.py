@@ -25,7 +25,7 @@ from .analysis.pipeline import Evaluation, evaluate
 from .analysis.values import Location, ScenarioValues
 from .results import MaxLoad, RunResult
 from .scenario import Scenario, ScenarioError, apply_preset, load_scenario, validate_scenario
-from .scenario.errors import BudgetError, evaluation_count
+from .scenario.errors import BudgetError, cut, evaluation_count, shown
 from .units import M3_PER_CCF, UnitSystem, input_to_us, output_factor
 
 if TYPE_CHECKING:
@@ -127,6 +127,8 @@ def max_load(scenario: Scenario, units: UnitSystem | None = None) -> MaxLoad:
     largest feasible turn weight, what binds it and where, and each segment's own."""
     from .analysis.maxload import max_load as search
 
+    if not isinstance(scenario, Scenario):
+        raise TypeError(f"max_load takes a Scenario (skidpc.load), not {type(scenario).__name__}")
     return search(scenario.to_us()).converted(units or scenario.units)
 
 
@@ -137,7 +139,7 @@ def _columns(
     """The swept values as 1-D columns of one length (a scalar is repeated)."""
     if not variations:
         raise ScenarioError("sweep", ["give at least one field path to vary"])
-    arrays = {p: np.asarray(v) for p, v in variations.items()}
+    arrays = {p: _array(p, v) for p, v in variations.items()}
     lengths = {p: a.size for p, a in arrays.items() if a.ndim > 0}
     bad = [p for p, a in arrays.items() if a.ndim > 1]
     if bad:
@@ -276,8 +278,9 @@ def sweep(
 
     from .scenario.variants import invalid_variants
 
+    _check_sweep_arguments(scenario, variations)
     if product:  # the size of the cross product, before it is built
-        sizes = [np.size(v) for v in variations.values()]
+        sizes = [_size(p, v) for p, v in variations.items()]
         check_sweep_budget(len(scenario.segment), int(np.prod(sizes, dtype=object)))
         variations = _cross_product(variations)
     columns, n = _columns(scenario, variations)
@@ -324,9 +327,37 @@ def grid(
     return sweep(scenario, variations, messages=messages, product=True, per_segment=per_segment)
 
 
+def _check_sweep_arguments(scenario: Any, variations: Any) -> None:
+    """A :class:`Scenario` (else TypeError, as :func:`run` says) and a mapping of text
+    paths (else :class:`ScenarioError`)."""
+    if not isinstance(scenario, Scenario):
+        raise TypeError(f"sweep takes a Scenario (skidpc.load), not {type(scenario).__name__}")
+    if not isinstance(variations, Mapping):
+        raise ScenarioError(
+            "sweep",
+            [f"give a mapping of field paths to values, not {type(variations).__name__}"],
+        )
+    bad = [k for k in variations if not isinstance(k, str)]
+    if bad:
+        raise ScenarioError("sweep", [f"{shown(bad[0])}: a field path is text"])
+
+
+def _array(path: str, values: Any) -> npt.NDArray[Any]:
+    """``values`` as an array; a list of lists of unequal lengths (or nested too deep
+    for NumPy) refused naming the path."""
+    try:
+        return np.asarray(values)
+    except (ValueError, TypeError, RecursionError):
+        raise ScenarioError("sweep", [f"{cut(path)}: give a 1-D array of values"]) from None
+
+
+def _size(path: str, values: Any) -> int:
+    return int(_array(path, values).size)
+
+
 def _cross_product(variations: Mapping[str, Any]) -> dict[str, npt.NDArray[Any]]:
     """The lists of ``variations`` as paired columns of their cross product."""
-    arrays = [np.atleast_1d(np.asarray(v)) for v in variations.values()]
+    arrays = [np.atleast_1d(_array(p, v)) for p, v in variations.items()]
     if any(a.ndim > 1 for a in arrays):
         raise ScenarioError("sweep", ["give 1-D lists of values for a product"])
     mesh = np.meshgrid(*arrays, indexing="ij")

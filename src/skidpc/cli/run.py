@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import io
-import sys
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated
 
@@ -185,13 +184,15 @@ def validate_command(
         raise typer.Exit(EXIT_MODEL_ERROR)
 
 
-def schema_command() -> None:
-    """Print the JSON Schema of the scenario file."""
+def schema_command(output: OutputOption = None) -> None:
+    """Print the JSON Schema of the scenario file (or write it with -o)."""
     import json
 
     from ..scenario import scenario_json_schema
+    from .files import check_files
 
-    sys.stdout.write(json.dumps(scenario_json_schema(), indent=2) + "\n")
+    check_files([], [("-o", output)])
+    emit(json.dumps(scenario_json_schema(), indent=2) + "\n", output)
 
 
 def rut_command(

@@ -142,10 +142,16 @@ def vehicles_show(
     ctx: typer.Context,
     name: Annotated[str, typer.Argument(help="Catalogue name (see 'skidpc vehicles').")],
     units: Annotated[Units, typer.Option("--units", help="Units of the table.")] = "us",
+    output: OutputOption = None,
     catalog: CatalogOption = None,
 ) -> None:
-    """Print one catalogue machine in full, as a scenario [vehicle] table."""
+    """Print one catalogue machine in full, as a scenario [vehicle] table (or write it
+    with -o)."""
     import tomli_w
+
+    from .files import check_files
+
+    check_files([], [("-o", output)])
 
     machines = load_machines(catalog or ctx.obj)
     if name not in machines:
@@ -181,4 +187,4 @@ def vehicles_show(
         )
         vehicle = _significant(vehicle_from_us(m.vehicle, "si"), 6)
     lines.append(tomli_w.dumps({"vehicle": vehicle}))
-    sys.stdout.write("\n".join(lines))
+    emit("\n".join(lines), output)

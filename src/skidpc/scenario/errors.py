@@ -46,6 +46,12 @@ def shown(value: Any) -> str:
     return text if len(text) <= MAX_ECHO else text[: MAX_ECHO - 1] + "…"
 
 
+def cut(text: str) -> str:
+    """``text`` (a name or path of the input, quoted in a line as given) cut to at most
+    :data:`MAX_ECHO` characters, then "…"."""
+    return text if len(text) <= MAX_ECHO else text[: MAX_ECHO - 1] + "…"
+
+
 def _clean_line(line: str) -> str:
     """A line that encodes as UTF-8 and is at most :data:`MAX_LINE` characters."""
     line = line.encode("utf-8", "backslashreplace").decode("utf-8")
@@ -114,8 +120,27 @@ class BudgetError(ScenarioError):
 
 def evaluation_count(n: int) -> str:
     """A count of segment evaluations as a budget's line writes it: ``10 M``, ``2.5 M``;
-    below a million with separators (``80,000``)."""
+    below a million with separators (``80,000``); past 10^15 by its number of digits
+    (a count of draws or samples may be any integer)."""
+    if n >= 10**15:
+        return count_text(n)
     return f"{n / 1e6:.3g} M" if n >= 1_000_000 else f"{n:,}"
+
+
+def count_text(n: int) -> str:
+    """A count with separators (``80,000``), past 10^15 as ``about 10^k``."""
+    return f"about 10^{int(math.log10(n))}" if n >= 10**15 else f"{n:,}"
+
+
+def count_problem(value: Any, name: str, at_least: int = 1) -> str | None:
+    """The line refusing ``value`` as a count (draws, samples, chunk): a whole number of
+    at least ``at_least`` (a bool is not one); None for a good count."""
+    import numbers
+
+    whole = isinstance(value, numbers.Integral) and not isinstance(value, bool)
+    if whole and value >= at_least:
+        return None
+    return f"{name} = {shown(value)}: give a whole number of at least {at_least}"
 
 
 _PLAIN_NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]{0,63}")
@@ -242,12 +267,9 @@ def describe_error(
                     "not take it"
                 )
         allowed = _allowed_fields(raw, loc, model)
-        import difflib  # here: only a refusal needs it
-
-        near = difflib.get_close_matches(name, allowed, n=1, cutoff=0.6)
-        hint = f"; did you mean '{near[0]}'?" if near else ""
+        hint = close_match(name, allowed)
         given_name = f"'{name}'" if plain_name(name) else shown(name)
-        path = path or "scenario"  # a name no path can show, at the top level
+        path = cut(path) or "scenario"  # a name no path can show, at the top level
         return f"{path}: unknown field {given_name}{hint} (allowed: {', '.join(allowed)})"
     if etype == "missing":
         return f"{path}: required field is missing"
@@ -255,7 +277,11 @@ def describe_error(
         return f"vehicle.kind: required field is missing; allowed: {', '.join(VEHICLE_KINDS)}"
     if etype == "union_tag_invalid":
         kind = raw["vehicle"].get("kind")
-        return f"vehicle.kind = {shown(kind)}: unknown vehicle kind; allowed: {', '.join(VEHICLE_KINDS)}"
+        hint = close_match(kind, VEHICLE_KINDS) if isinstance(kind, str) else ""
+        return (
+            f"vehicle.kind = {shown(kind)}: unknown vehicle kind{hint}; "
+            f"allowed: {', '.join(VEHICLE_KINDS)}"
+        )
     if etype in ("finite_number",):
         return f"{path}{given}: must be a finite number (not NaN or infinity)"
     msg = str(err["msg"])
@@ -369,9 +395,24 @@ def _find_non_finite(data: Any, loc: tuple[int | str, ...] = ()) -> list[str]:
     return out
 
 
+#: British spellings of the scenario's names, and the name meant.
+BRITISH = {"tyres": "tires", "tyre": "tires", "tyre_size": "size", "metres": "distance"}
+
+
+def american(name: str) -> str:
+    """``name`` spelt as the scenario spells it: ``tyre`` → ``tire``, ``metre`` → ``meter``
+    (``rubber_tyred_skidder`` → ``rubber_tired_skidder``)."""
+    return name.replace("tyre", "tire").replace("metre", "meter")
+
+
 def close_match(name: str, allowed: Iterable[str]) -> str:
-    """``"; did you mean 'weight'?"`` when ``name`` is close to one of ``allowed``."""
+    """``"; did you mean 'weight'?"`` when ``name`` is close to one of ``allowed``, or is
+    a British spelling of one (:data:`BRITISH`, :func:`american`)."""
     import difflib
 
-    near = difflib.get_close_matches(name, list(allowed), n=1, cutoff=0.6)
+    allowed = list(allowed)
+    for meant in (BRITISH.get(name), american(name)):
+        if meant in allowed and meant != name:
+            return f"; did you mean '{meant}'?"
+    near = difflib.get_close_matches(name[:200], allowed, n=1, cutoff=0.6)
     return f"; did you mean '{near[0]}'?" if near else ""

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import tomllib
 from collections.abc import Mapping
 from pathlib import Path
@@ -9,7 +10,7 @@ from typing import Any, Literal
 
 from .convert import vehicle_from_us
 from .distributions import Distributions, split_distributions
-from .errors import ScenarioError, close_match
+from .errors import BRITISH, ScenarioError, close_match, shown
 from .schema import Scenario
 from .validate import validate_scenario
 
@@ -109,6 +110,11 @@ def load_uncertain_file(
 ) -> tuple[Scenario, Distributions]:
     """A scenario file's central scenario and its distributions (planning.md §1): each
     distribution replaced by its central value before validation, presets merged first."""
+    if not isinstance(path, str | os.PathLike):
+        raise ScenarioError(
+            "scenario",
+            [f"give a scenario file's path or a mapping of its tables, not {type(path).__name__}"],
+        )
     raw = read_raw(Path(path))
     other = other_file(raw)
     if other is not None:
@@ -152,7 +158,6 @@ def other_file(raw: Any) -> str | None:
 
 
 #: British spellings of the scenario's names (and the name to write).
-BRITISH = {"tyres": "tires", "tyre": "tires", "tyre_size": "size", "metres": "distance"}
 
 
 def _unknown_tables(raw: Any, source: str) -> None:
@@ -190,13 +195,13 @@ def apply_preset(raw: Any, resolver: Any, source: str) -> Any:
     if name is None:
         return raw
     if not isinstance(name, str):
-        raise ScenarioError(source, [f"vehicle.preset = {name!r}: wrong type; give a name"])
+        raise ScenarioError(source, [f"vehicle.preset = {shown(name)}: wrong type; give a name"])
     base = resolver(name)
     if base is None:
         raise ScenarioError(
             source,
             [
-                f"vehicle.preset = {name!r}: no catalogue machine of that name "
+                f"vehicle.preset = {shown(name)}: no catalogue machine of that name "
                 "(see 'skidpc vehicles')"
             ],
         )

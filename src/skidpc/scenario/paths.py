@@ -20,7 +20,7 @@ import numpy as np
 from pydantic import BaseModel
 from pydantic.fields import FieldInfo
 
-from .errors import ScenarioError, close_match
+from .errors import ScenarioError, close_match, cut, shown
 from .schema import (
     BOGIE_KINDS,
     FIELD_UNITS,
@@ -91,7 +91,8 @@ class FieldPath:
 
 
 def _fail(path: str, message: str) -> ScenarioError:
-    return ScenarioError(_SOURCE, [f"{path}: {message}"])
+    """A refusal of ``path`` (at most :data:`MAX_ECHO` characters of it)."""
+    return ScenarioError(_SOURCE, [f"{cut(path)}: {message}"])
 
 
 def _tokens(path: str) -> list[tuple[str, str | None]]:
@@ -160,7 +161,8 @@ def parse_path(path: str, scenario: Scenario | None = None) -> FieldPath:
             raise _fail(path, f"is a table; name one of its fields (e.g. {_EXAMPLE[field]})")
         raise _fail(
             path,
-            f"unknown field '{field}'{close_match(field, allowed)} (allowed: {', '.join(allowed)})",
+            f"unknown field '{cut(field)}'{close_match(field, allowed)} "
+            f"(allowed: {', '.join(allowed)})",
         )
     fp = FieldPath(path, section, field, index, FIELD_UNITS.get((section, field)))
     if scenario is not None:
@@ -273,10 +275,14 @@ def apply_changes(sc: Scenario, changes: Mapping[str, Any]) -> dict[str, Any]:
     optional table the scenario lacks (``max_load.max_slip``, ``vehicle.brakes.braked``)
     creates that table; removing one leaves the table, which may then be empty.
     """
+    if not isinstance(changes, Mapping):
+        raise ScenarioError(
+            _SOURCE, [f"give a mapping of field paths to values, not {type(changes).__name__}"]
+        )
     data = sc.model_dump(exclude_none=True)
     for path, value in changes.items():
         if not isinstance(path, str):
-            raise ScenarioError(_SOURCE, [f"{path!r}: a path is a string"])
+            raise ScenarioError(_SOURCE, [f"{shown(path)}: a path is a string"])
         fp = parse_path(path, sc)
         spec = field_spec(field_model(fp, sc), fp.field)
         new = plain_value(value, spec)

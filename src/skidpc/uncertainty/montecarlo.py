@@ -26,7 +26,7 @@ import numpy as np
 import numpy.typing as npt
 
 from ..scenario import Scenario, ScenarioError, errors
-from ..scenario.errors import evaluation_count
+from ..scenario.errors import count_problem, count_text, evaluation_count
 from ..units import UnitSystem, label, output_factor
 from .distributions import UncertainScenario, load_uncertain
 
@@ -198,7 +198,7 @@ def check_budget(
         return
     most = MAX_SEGMENT_EVALUATIONS // max(1, segments)
     line = (
-        f"{what}: {segments:,} segment{'s' if segments != 1 else ''} × {draws:,} {what} is "
+        f"{what}: {segments:,} segment{'s' if segments != 1 else ''} × {count_text(draws)} {what} is "
         f"{evaluation_count(cells)} segment evaluations; the limit is "
         f"{evaluation_count(MAX_SEGMENT_EVALUATIONS)}; "
         f"use fewer {what} (at most {most:,} on this trail) or a shorter trail "
@@ -602,8 +602,10 @@ def monte_carlo(
         raise ScenarioError(
             "monte_carlo", ["no field is a distribution; nothing to draw (see docs/uncertainty.md)"]
         )
-    if draws < 1 or chunk < 1:
-        raise ValueError("draws and chunk must be at least 1")
+    problems = [p for p in (count_problem(draws, "draws"), count_problem(chunk, "chunk")) if p]
+    if problems:
+        raise ScenarioError("monte_carlo", problems)
+    draws, chunk = int(draws), int(chunk)
     check_budget(len(unc.scenario.segment), draws)
     system: UnitSystem = units or unc.scenario.units
     samples = unc.sample(draws, seed)

@@ -32,6 +32,7 @@ import numpy.typing as npt
 
 from ..api import SUMMARY_FIELDS
 from ..scenario import ScenarioError
+from ..scenario.errors import count_problem, shown
 from ..units import UnitSystem
 from .distributions import UncertainScenario, quantile
 from .montecarlo import Outcome, Source, as_uncertain, check_budget, evaluate_columns
@@ -285,9 +286,13 @@ def sensitivity(
     """
     problems = []
     if method not in METHODS:
-        problems.append(f"method {method!r}: unknown (allowed: {', '.join(METHODS)})")
+        problems.append(f"method {shown(method)}: unknown (allowed: {', '.join(METHODS)})")
     if output not in QUANTITIES:
-        problems.append(f"output {output!r}: unknown quantity (allowed: {', '.join(QUANTITIES)})")
+        problems.append(
+            f"output {shown(output)}: unknown quantity (allowed: {', '.join(QUANTITIES)})"
+        )
+    if samples is not None and (bad := count_problem(samples, "samples")):
+        problems.append(bad)
     unc = as_uncertain(source)
     if not len(unc.distributions):
         problems.append("no field is a distribution; nothing to vary (see docs/uncertainty.md)")

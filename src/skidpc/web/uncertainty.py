@@ -30,6 +30,7 @@ from pydantic import BaseModel, ConfigDict, Field
 from ..precision import wood_decimals
 from ..scenario import ScenarioError
 from ..scenario.distributions import PARAMETERS
+from ..scenario.errors import shown
 from ..units import UnitSystem, label
 from .limits import capped
 from .middleware import ScenarioProblemError
@@ -189,7 +190,7 @@ def sensitivity_answer(
 
     if output not in QUANTITIES:
         raise ScenarioProblemError(
-            [f"output = {output!r}: unknown quantity (allowed: {', '.join(QUANTITIES)})"]
+            [f"output = {shown(output)}: unknown quantity (allowed: {', '.join(QUANTITIES)})"]
         )
     unc = _uncertain(raw, distributions, correlate)
     n = samples or DEFAULT_SAMPLES[method]
