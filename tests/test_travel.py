@@ -56,3 +56,32 @@ def test_a_profile_listed_from_the_landing_is_warned() -> None:
     # uphill skidding on every segment is common: not flagged without a title saying so
     climbing = sc.replace({"title": "Trail 7", "segment[*].slope": 8.0})
     assert [w for w in plausibility_warnings(climbing) if w.code == "profile_looks_reversed"] == []
+
+
+def test_without_a_title_swapped_ends_are_warned_by_surface_and_traffic() -> None:
+    """A trail runs from unprepared ground (or single-pass traffic) at the loading point
+    to the landing beside a road (where the turns converge): a profile that starts on the
+    road, or with the multiple-pass traffic, looks listed from the landing."""
+    sc = skidpc.load(EXAMPLES / "cable_skidder.toml").replace({"title": ""})
+    assert reversed_profile(sc) is None
+    road_first = sc.replace(
+        {"segment[1].surface": "forest_road", "segment[3].surface": "unprepared"}
+    )
+    why = reversed_profile(road_first)
+    assert why is not None and why.startswith(
+        "the profile looks reversed: the first segment is on a forest road and the last on "
+        "unprepared ground (a landing is at the road end)"
+    )
+    road_last = sc.replace(
+        {"segment[1].surface": "unprepared", "segment[3].surface": "forest_road"}
+    )
+    assert reversed_profile(road_last) is None
+    # [operation] surface fills the segments without their own: a skid road from the middle
+    mixed = sc.replace({"operation.surface": "skid_road", "segment[1].surface": "unprepared"})
+    assert reversed_profile(mixed) is None
+    busy_first = sc.replace({"segment[1].traffic": "multiple"})
+    why = reversed_profile(busy_first)
+    assert why is not None and "first segment has multiple-pass traffic" in why
+    assert reversed_profile(sc.replace({"segment[3].traffic": "multiple"})) is None
+    codes = [d.code for d in plausibility_warnings(busy_first)]
+    assert codes == ["profile_looks_reversed"]

@@ -47,19 +47,58 @@ def travel_line(sc: Scenario, units: UnitSystem | None = None) -> str:
     return f"loaded: {', '.join(parts)}, from the loading point to the landing"
 
 
+#: How developed a trail surface is, from the stand to the road: a trail runs from
+#: unprepared ground at the loading point to the landing beside a road.
+SURFACE_RANK = {"unprepared": 0, "skid_trail": 1, "skid_road": 2, "forest_road": 3}
+_SURFACE_WORDS = {
+    "unprepared": "unprepared ground",
+    "skid_trail": "a skid trail",
+    "skid_road": "a skid road",
+    "forest_road": "a forest road",
+}
+#: Traffic: the turns of a unit converge on the trail's end at the landing.
+TRAFFIC_RANK = {"single": 0, "multiple": 1}
+
+
+def _ends_say_reversed(sc: Scenario) -> str | None:
+    """Why the trail's two ends look swapped, or None: it starts on a more developed
+    surface than it ends on (a forest road first, unprepared ground last), or it starts
+    with multiple-pass traffic and ends with single-pass traffic. Segments without a
+    surface of their own take the scenario's ``[operation] surface``."""
+    default = sc.operation.surface
+    surfaces = [s.surface or default for s in sc.segment]
+    given = [x for x in surfaces if x is not None]
+    if len(given) > 1 and SURFACE_RANK[given[0]] > SURFACE_RANK[given[-1]]:
+        return (
+            f"the first segment is on {_SURFACE_WORDS[given[0]]} and the last on "
+            f"{_SURFACE_WORDS[given[-1]]} (a landing is at the road end)"
+        )
+    traffic = [s.traffic for s in sc.segment]
+    if TRAFFIC_RANK[traffic[0]] > TRAFFIC_RANK[traffic[-1]]:
+        return (
+            "the first segment has multiple-pass traffic and the last single-pass "
+            "(the turns converge on the landing end)"
+        )
+    return None
+
+
 def reversed_profile(sc: Scenario) -> str | None:
     """Why the profile looks listed from the landing, or None: the title says downhill
-    (uphill) while the loaded travel gains (loses) height overall. A trail that climbs on
-    every segment is not flagged: uphill skidding to a ridge-top landing is common."""
+    (uphill) while the loaded travel gains (loses) height overall; or, whatever the title,
+    the trail's ends are swapped by their surfaces or traffic (:func:`_ends_say_reversed`).
+    A trail that climbs on every segment is not flagged for that alone: uphill skidding
+    to a ridge-top landing is common."""
     rise = sum(s.distance * s.slope / 100 for s in sc.segment)
     title = (sc.title or "").lower()
     says_down = re.search(r"\bdownhill\b", title) is not None
     says_up = re.search(r"\b(uphill|adverse)\b", title) is not None
     if says_down and not says_up and rise > 0:
-        why = "the title says downhill but the loaded travel climbs overall"
+        why: str | None = "the title says downhill but the loaded travel climbs overall"
     elif says_up and not says_down and rise < 0:
         why = "the title says uphill but the loaded travel descends overall"
     else:
+        why = _ends_say_reversed(sc)
+    if why is None:
         return None
     return (
         f"the profile looks reversed: {why} ({travel_line(sc)}); if the segments are "
