@@ -474,12 +474,86 @@ def test_line_given_in_the_raster_crs(dem: Path, tmp_path: Path) -> None:
         ("--cone-index 100", "choose how to cut the trail"),
         ("--slope-break 5 --cone-index 100", "--slope-break needs --min-length"),
         ("--segment-length 50", "give the soil strength"),
-        ("--segment-length 0 --cone-index 100", "--segment-length 0.0: must be > 0"),
+        ("--segment-length 0 --cone-index 100", "--segment-length 0.0: must be from 1 to"),
         ("--segment-length 50 --cone-index -1", "--cone-index -1.0: must be > 0"),
     ],
 )
 def test_option_errors(tmp_path: Path, args: str, message: str) -> None:
     assert_refused(profile(args, gpx=v_track(tmp_path)), message)
+
+
+SKID_TRAIL = EXAMPLES / "terrain" / "skid_trail.gpx"
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        # a length that underflowed to 0 m was a ZeroDivisionError
+        ("--segment-length 5e-324", "--segment-length 5e-324: must be from 1 to 100,000 ft"),
+        ("--segment-length 0.5", "--segment-length 0.5: must be from 1 to 100,000 ft"),
+        ("--segment-length inf", "--segment-length inf: not a finite number; must be from 1"),
+        ("--segment-length nan", "--segment-length nan: not a finite number"),
+        ("--segment-length 1e6", "--segment-length 1000000.0: must be from 1 to 100,000 ft"),
+        ("--units si --segment-length 0.2", "--segment-length 0.2: must be from 0.3 to 30,480 m"),
+        ("--segment-length 300 --slash inf", "--slash inf: not a finite number; must be from 0"),
+        ("--segment-length 300 --slash -1", "--slash -1.0: must be from 0 to 1,000 tons/acre"),
+        ("--segment-length 300 --slash 1001", "--slash 1001.0: must be from 0 to 1,000 tons/acre"),
+        ("--segment-length 300 --max-rut-depth nan", "--max-rut-depth nan: not a finite number"),
+        ("--segment-length 300 --max-rut-depth 0", "--max-rut-depth 0.0: must be > 0 and at most"),
+        ("--segment-length 300 --max-rut-depth -inf", "--max-rut-depth -inf: not a finite"),
+        ("--segment-length 300 --min-length inf", "--min-length inf: not a finite number"),
+        ("--segment-length 300 --min-length -1", "--min-length -1.0: must be from 0 to"),
+        ("--slope-break nan --min-length 50", "--slope-break nan: not a finite number"),
+        ("--slope-break 250 --min-length 50", "--slope-break 250.0: must be > 0 and at most 200"),
+        ("--slope-break 5 --min-length 0.5", "--min-length 0.5: must be from 1 to 100,000 ft"),
+    ],
+)
+def test_every_numeric_option_refuses_non_finite_and_out_of_range_values(
+    args: str, message: str
+) -> None:
+    assert_refused(profile(f"--cone-index 150 {args}", gpx=SKID_TRAIL), message)
+
+
+@pytest.mark.parametrize(
+    ("value", "message"),
+    [
+        ("nan", "--cone-index nan: not a finite number; must be > 0 and at most 20,000 psi"),
+        ("inf", "--cone-index inf: not a finite number"),
+        ("20001", "--cone-index 20001.0: must be > 0 and at most 20,000 psi"),
+    ],
+)
+def test_cone_index_out_of_the_scenarios_range(value: str, message: str) -> None:
+    r = profile(f"--segment-length 300 --cone-index {value}", gpx=SKID_TRAIL)
+    assert_refused(r, message)
+
+
+def test_numeric_options_at_their_bounds_are_taken() -> None:
+    r = profile(
+        "--segment-length 1 --cone-index 20000 --slash 1000 --max-rut-depth 2000 --min-length 0",
+        gpx=SKID_TRAIL,
+    )
+    assert r.exit_code == 0, r.output
+    segments = toml_segments(r.output)
+    assert segments[0]["slash"] == 1000 and segments[0]["cone_index"] == 20000
+
+
+def test_a_geojson_integer_of_5000_digits_is_one_line(tmp_path: Path) -> None:
+    # int() refuses more than 4,300 digits (ValueError): read as a float, it is inf
+    big = tmp_path / "big.geojson"
+    big.write_text('{"type":"LineString","coordinates":[[1' + "0" * 5000 + ",2],[3,4]]}")
+    r = profile(
+        "--segment-length 100 --cone-index 150", dem=EXAMPLES / "plan" / "dem.tif", line=big
+    )
+    assert_refused(r, "big.geojson: a coordinate is not a finite number (point 1: inf, 2)")
+    assert len(r.output) < 300
+
+
+def test_a_cone_index_raster_over_the_scenarios_range_is_refused(
+    dem: Path, diagonal: Path, tmp_path: Path
+) -> None:
+    hard = write_raster(tmp_path / "hard.tif", lambda x, y: np.full_like(x, 1e6))
+    r = profile("--segment-length 500", dem=dem, line=diagonal, cone_index_raster=hard)
+    assert_refused(r, "hard.tif: cone index 1000000.0 on segment 1; it must be > 0 and at most")
 
 
 def test_line_needs_a_dem_and_one_trail(tmp_path: Path, diagonal: Path) -> None:

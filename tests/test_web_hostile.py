@@ -21,6 +21,8 @@ from skidpc.web.app import create_app
 from skidpc.web.bodies import MAX_DEPTH, MAX_DIGITS, json_shape_problems
 from skidpc.web.limits import Analyses
 
+from .conftest import EXAMPLES
+
 EXAMPLE = json.loads((resources.files("skidpc.web") / "static" / "example.json").read_text())
 
 
@@ -343,3 +345,112 @@ def test_compare_and_the_vehicle_page_echo_a_long_unknown_name_short(client: Tes
     assert "x" * 101 not in r.text
     r = client.get("/api/vehicles/" + "z" * 500)
     assert r.status_code == 404 and "z" * 101 not in r.text
+
+
+# ---------------------------------------------------------------------------- uploads
+UPLOADS = ("/api/profile", "/api/plan/dem", "/api/plan")
+GPX = (EXAMPLES / "terrain" / "skid_trail.gpx").read_bytes()
+DEM = (EXAMPLES / "plan" / "dem.tif").read_bytes()
+_X = "multipart/form-data; boundary=x"
+
+
+def _part(name: bytes, value: bytes = b"1") -> bytes:
+    return b'--x\r\nContent-Disposition: form-data; name="' + name + b'"\r\n\r\n' + value + b"\r\n"
+
+
+MALFORMED: dict[str, tuple[str, bytes, int, str]] = {
+    # name: (content type, body, status, words of the problem)
+    "no boundary": ("multipart/form-data", _part(b"a") + b"--x--\r\n", 422, "no boundary"),
+    "JSON under a boundary": (_X, b'{"a":1}', 422, "its parts are malformed"),
+    "a part without Content-Disposition": (
+        _X,
+        b"--x\r\nContent-Type: text/plain\r\n\r\n1\r\n--x--\r\n",
+        422,
+        "a part has no Content-Disposition",
+    ),
+    "a disposition without a name": (
+        _X,
+        b"--x\r\nContent-Disposition: attachment\r\n\r\n1\r\n--x--\r\n",
+        422,
+        "a part has no Content-Disposition",
+    ),
+    "a 5,000-character field name": (
+        _X,
+        _part(b"n" * 5000) + b"--x--\r\n",
+        422,
+        "a part's header, with its field name and file name, is too long",
+    ),
+    "5,000 parts": (
+        _X,
+        b"".join(_part(b"f%d" % i) for i in range(5000)) + b"--x--\r\n",
+        413,
+        "Too many fields",
+    ),
+}
+
+
+@pytest.mark.parametrize("name", list(MALFORMED))
+@pytest.mark.parametrize("path", UPLOADS)
+def test_a_malformed_multipart_body_is_a_problem_not_a_500(
+    client: TestClient, path: str, name: str
+) -> None:
+    # the form parser's MultiPartException (read in a worker) was the 500 of CatchAll
+    kind, body, status, words = MALFORMED[name]
+    r = client.post(path, content=body, headers={"content-type": kind})
+    assert r.status_code == status, (path, r.status_code, r.text[:300])
+    assert r.headers["content-type"] == "application/problem+json"
+    (line,) = r.json()["errors"]
+    assert line.startswith("body: ") and words in line, line
+    assert len(line) < 300
+
+
+def test_an_unknown_long_field_name_is_echoed_short(client: TestClient) -> None:
+    uploads = {
+        "/api/profile": {"gpx": ("t.gpx", GPX)},
+        "/api/plan/dem": {"dem": ("dem.tif", DEM)},
+        "/api/plan": {"dem": ("dem.tif", DEM)},
+    }
+    for path, files in uploads.items():
+        r = client.post(path, files=files, data={"n" * 3000: "1"})
+        assert r.status_code == 422, (path, r.text[:200])
+        (line,) = r.json()["errors"]
+        assert "n" * 101 not in line and "nnnn" in line, (path, line)
+
+
+@pytest.mark.parametrize(
+    ("field", "value", "message"),
+    [
+        ("segment_length", "5e-324", "segment_length = '5e-324': must be from 1 to 100,000 ft"),
+        ("segment_length", "nan", "segment_length = 'nan': not a finite number"),
+        ("slash", "inf", "slash = 'inf': not a finite number"),
+        ("max_rut_depth", "1e9", "max_rut_depth = '1e9': must be > 0 and at most 2,000 in"),
+        ("cone_index", "-1", "cone_index = '-1': must be > 0 and at most 20,000 psi"),
+    ],
+)
+def test_a_profile_number_out_of_range_is_a_422_naming_the_field(
+    client: TestClient, field: str, value: str, message: str
+) -> None:
+    form = {"segment_length": "300", "cone_index": "150", field: value}
+    r = client.post("/api/profile", files={"gpx": ("t.gpx", GPX)}, data=form)
+    assert r.status_code == 422, r.text[:300]
+    assert r.json()["errors"] == [message]
+
+
+def test_a_profile_line_with_a_5000_digit_integer_is_a_422(client: TestClient) -> None:
+    big = b'{"type":"LineString","coordinates":[[1' + b"0" * 5000 + b",2],[3,4]]}"
+    files = {"line": ("big.geojson", big), "dem": ("dem.tif", DEM)}
+    r = client.post(
+        "/api/profile", files=files, data={"segment_length": "100", "cone_index": "150"}
+    )
+    assert r.status_code == 422, r.text[:300]
+    (line,) = r.json()["errors"]
+    assert line.startswith("big.geojson: a coordinate is not a finite number") and len(line) < 300
+
+
+@pytest.mark.parametrize("name", ["a" * 300 + ".gpx", ".."])
+def test_a_profile_upload_named_past_a_file_names_limit_is_answered(
+    client: TestClient, name: str
+) -> None:
+    form = {"segment_length": "300", "cone_index": "150"}
+    r = client.post("/api/profile", files={"gpx": (name, GPX)}, data=form)
+    assert r.status_code == 200, r.text[:300]

@@ -159,3 +159,55 @@ def test_the_dem_upload_read_from_its_bytes_gives_the_answer_of_its_files() -> N
     by_bytes = web_plan.dem_body_answer(body, kind)
     assert by_bytes == web_plan.dem_answer({"dem": ("dem.tif", DEM.read_bytes())})
     assert json.loads(by_bytes)["name"] == "dem.tif"
+
+
+@pytest.mark.parametrize(
+    ("kind", "body", "status", "words"),
+    [
+        ("multipart/form-data", b"--x\r\n\r\n--x--\r\n", 422, "names no boundary"),
+        ("multipart/form-data; boundary=x", b'{"a":1}', 422, "its parts are malformed"),
+        (
+            "multipart/form-data; boundary=x",
+            b"--x\r\nContent-Type: text/plain\r\n\r\n1\r\n--x--\r\n",
+            422,
+            "a part has no Content-Disposition",
+        ),
+        (
+            "multipart/form-data; boundary=x",
+            b"".join(
+                b'--x\r\nContent-Disposition: form-data; name="f%d"\r\n\r\n1\r\n' % i
+                for i in range(50)
+            )
+            + b"--x--\r\n",
+            413,
+            "Too many fields",
+        ),
+    ],
+)
+def test_a_form_the_parser_cannot_read_is_refused_in_the_worker(
+    kind: str, body: bytes, status: int, words: str
+) -> None:
+    # the worker reads the form (dem_body_answer, plan_body_answer): the parser's
+    # MultiPartException becomes the endpoint's problem, not CatchAll's 500
+    for answer in (web_plan.dem_body_answer, web_plan.plan_body_answer):
+        with pytest.raises(ScenarioProblemError) as info:
+            answer(body, kind)
+        assert info.value.status == status
+        (line,) = info.value.problems
+        assert line.startswith("body: ") and words in line
+
+
+def test_malformed_uploads_to_the_plan_endpoints_are_problems(client: TestClient) -> None:
+    for path in ("/api/plan/dem", "/api/plan"):
+        r = client.post(path, content=b'{"a":1}', headers={"content-type": "multipart/form-data"})
+        assert r.status_code == 422, (path, r.text[:300])
+        assert "no boundary" in r.json()["errors"][0]
+        long_name = (
+            b'--x\r\nContent-Disposition: form-data; name="' + b"n" * 5000 + b'"\r\n\r\n1\r\n'
+        )
+        r = client.post(
+            path,
+            content=long_name + b"--x--\r\n",
+            headers={"content-type": "multipart/form-data; boundary=x"},
+        )
+        assert r.status_code == 422 and "too long" in r.json()["errors"][0]

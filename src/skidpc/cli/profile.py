@@ -109,8 +109,8 @@ ConeIndexRasterOption = Annotated[
 ]
 SoilOption = Annotated[Soil | None, typer.Option("--soil", help="fine or coarse.")]
 TrafficOption = Annotated[Traffic | None, typer.Option("--traffic", help="single or multiple.")]
-SlashOption = Annotated[float | None, typer.Option("--slash", min=0, help="tons/acre | t/ha.")]
-MaxRutDepthOption = Annotated[float | None, typer.Option("--max-rut-depth", min=0, help="in | cm.")]
+SlashOption = Annotated[float | None, typer.Option("--slash", help="tons/acre | t/ha.")]
+MaxRutDepthOption = Annotated[float | None, typer.Option("--max-rut-depth", help="in | cm.")]
 UnitsOption = Annotated[
     Units | None,
     typer.Option("--units", help="us (ft) or si (m); default us, or the --into scenario's."),
@@ -165,8 +165,18 @@ def profile_command(
     raw, system = _read_into(into, units) if into is not None else (None, None)
     system = system or units or "us"
     from ..terrain import TerrainError, build_profile, segments_of
+    from ..terrain.options import check_numbers
 
+    numbers = {
+        "segment_length": segment_length,
+        "slope_break": slope_break,
+        "min_length": min_length,
+        "cone_index": cone_index,
+        "slash": slash,
+        "max_rut_depth": max_rut_depth,
+    }
     try:
+        check_numbers(numbers, system)  # before any file is read
         profile = build_profile(
             gpx=gpx,
             line=line,

@@ -30,6 +30,7 @@ from .geometry import (
     slope_distances,
     transform_xy,
 )
+from .options import check_numbers, field_range
 from .segments import breaks_by_length, breaks_by_slope, segment_values
 from .sources import Line, read_line
 
@@ -168,7 +169,7 @@ def segment_breaks(
     if min_length is not None and min_length < 0:
         raise TerrainError(f"--min-length {min_length}: must be >= 0")
     if segment_length is not None:
-        if not segment_length > 0:
+        if not (segment_length > 0 and segment_length * scale > 0):  # 5e-324 ft is 0 m
             raise TerrainError(f"--segment-length {segment_length}: must be > 0")
         least = DEFAULT_REMAINDER_SHARE * segment_length if min_length is None else min_length
         total = float(along[-1])
@@ -201,12 +202,21 @@ def segments_of(
     and the tables' ``distance``) are in ft (``units="us"``) or m (``"si"``); the cone
     index (given, or the raster's values) in psi or kPa, slash in tons/acre or t/ha and
     ``max_rut_depth`` in in or cm, as the scenario's units. ``digits`` rounds the numbers
-    (None keeps them exact)."""
+    (None keeps them exact). A number that is not finite or outside its range
+    (:mod:`.options`: the scenario's for its segment field; a segment length of at least
+    1 ft or 0.3 m) is refused, naming the option."""
     scale = FOOT if units == "us" else 1.0
     if (cone_index is None) == (cone_index_raster is None):
         raise TerrainError("give the soil strength: --cone-index X or --cone-index-raster CI.tif")
-    if cone_index is not None and not cone_index > 0:
-        raise TerrainError(f"--cone-index {cone_index}: must be > 0")
+    numbers = {
+        "segment_length": segment_length,
+        "slope_break": slope_break,
+        "min_length": min_length,
+        "cone_index": cone_index,
+        "slash": slash,
+        "max_rut_depth": max_rut_depth,
+    }
+    check_numbers(numbers, units)
     breaks = segment_breaks(profile, scale, segment_length, slope_break, min_length)
     _check_count(breaks.size - 1, profile.source)
     ci_values = sample_along(profile, cone_index_raster) if cone_index_raster else None
@@ -214,15 +224,25 @@ def segments_of(
     _check_slopes(slope, profile.source)
     rnd = (lambda v: float(v)) if digits is None else (lambda v: round(float(v), digits))
     extra = {"soil": soil, "traffic": traffic, "slash": slash, "max_rut_depth": max_rut_depth}
+    ci_range, longest = field_range("cone_index", units), field_range("distance", units)
     tables = []
     for i in range(distance.size):
         ci_i = cone_index if ci is None else rnd(ci[i])
-        if ci_i is None or not ci_i > 0:
-            raise TerrainError(f"{cone_index_raster}: cone index {ci_i} on segment {i + 1}")
+        if ci_i is None or ci_i not in ci_range:
+            raise TerrainError(
+                f"{cone_index_raster}: cone index {ci_i} on segment {i + 1}; it "
+                f"{ci_range.allowed()}"
+            )
         if not rnd(distance[i] / scale) > 0:
             raise TerrainError(
                 f"{profile.source}: segment {i + 1} is shorter than the numbers written "
                 "can show; give a longer --segment-length or --min-length"
+            )
+        if rnd(distance[i] / scale) > longest.high:
+            raise TerrainError(
+                f"{profile.source}: segment {i + 1} is {rnd(distance[i] / scale):,} "
+                f"{longest.unit} long; a scenario's segment is at most {longest.high:,.6g} "
+                f"{longest.unit}: give a shorter --segment-length (or --min-length)"
             )
         row: dict[str, Any] = {
             "distance": rnd(distance[i] / scale),

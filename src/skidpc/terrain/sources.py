@@ -84,11 +84,15 @@ def parse_geojson(text: str, source: str) -> Line:
     """One LineString (a geometry, a Feature, or a FeatureCollection with one line
     feature; a MultiLineString of one part). A z coordinate is kept as the elevation."""
     try:
-        data = json.loads(text)
+        # integers read as floats: one of 5,000 digits is then inf (a coordinate refused
+        # as not finite), not the ValueError of int's 4,300-digit limit
+        data = json.loads(text, parse_int=float)
     except json.JSONDecodeError as exc:
         raise TerrainError(
             f"{source}: not valid GeoJSON ({clipped(exc.msg)}, line {exc.lineno})"
         ) from None
+    except ValueError as exc:
+        raise TerrainError(f"{source}: not valid GeoJSON ({first_line(exc)})") from None
     except RecursionError:
         raise TerrainError(
             f"{source}: not GeoJSON: its arrays or objects nest too deeply"
@@ -146,8 +150,14 @@ def geojson_crs(data: Mapping[str, Any], source: str) -> Any:
 
 
 def _checked(line: Line) -> Line:
-    if not (np.all(np.isfinite(line.x)) and np.all(np.isfinite(line.y))):
-        raise TerrainError(f"{line.source}: a coordinate is not a finite number")
+    bad = np.flatnonzero(~(np.isfinite(line.x) & np.isfinite(line.y)))
+    if bad.size:
+        i = int(bad[0])
+        raise TerrainError(
+            f"{line.source}: a coordinate is not a finite number (point {i + 1}: "
+            f"{float(line.x[i]):.6g}, {float(line.y[i]):.6g}); coordinates are finite numbers "
+            "(a number too large for a float, e.g. of over 308 digits, is not)"
+        )
     if line.x.size < 2:
         raise TerrainError(
             f"{line.source}: has {line.x.size} point{'s' if line.x.size != 1 else ''}; "

@@ -21,6 +21,7 @@ import numpy as np
 
 from .errors import TerrainError, shown
 from .geometry import FOOT
+from .options import check_numbers
 from .profile import Profile, build_profile, segments_of
 
 #: The upload fields that are files, as the command's options name them.
@@ -50,6 +51,8 @@ def _number(name: str, value: Any) -> float | None:
         number = float(value)
     except (TypeError, ValueError):
         raise TerrainError(f"{name} = {shown(value)}: not a number") from None
+    except OverflowError:  # an int of more digits than a float holds
+        number = math.inf
     if not math.isfinite(number):
         raise TerrainError(f"{name} = {shown(value)}: not a finite number")
     return number
@@ -82,6 +85,8 @@ def parse_options(form: Mapping[str, Any]) -> dict[str, Any]:
     options: dict[str, Any] = {n: _number(n, form.get(n)) for n in NUMBERS}
     options.update({n: _choice(n, form.get(n)) for n in CHOICES})
     options["units"] = options["units"] or "us"
+    numbers = {n: options[n] for n in NUMBERS}
+    check_numbers(numbers, options["units"], lambda n, v: f"{n} = {shown(v)}", form)
     options["reverse"] = _flag(form.get("reverse", False))
     return options
 
@@ -94,12 +99,29 @@ def _save(folder: Path, files: Mapping[str, tuple[str | None, bytes]]) -> dict[s
         )
     paths: dict[str, Path] = {}
     for field, (name, content) in files.items():
-        base = Path(name or "").name or DEFAULT_NAMES[field]
         sub = folder / field  # one folder per field: two uploads may share a name
         sub.mkdir()
-        paths[field] = sub / base
+        paths[field] = sub / stored_name(field, name)
         paths[field].write_bytes(content)
     return paths
+
+
+#: Characters of an uploaded file's name kept as the stored file's name, at most.
+MAX_NAME_CHARS = 100
+
+
+def stored_name(field: str, name: str | None) -> str:
+    """The uploaded file's own name (its last part) when it can name a file here: not
+    empty, ``.`` or ``..``, without a NUL or a backslash, at most :data:`MAX_NAME_CHARS`
+    characters; else the field's default name with the upload's suffix (the parser
+    follows the suffix)."""
+    base = Path(name or "").name
+    usable = base not in ("", ".", "..") and len(base) <= MAX_NAME_CHARS
+    if usable and "\x00" not in base and "\\" not in base:
+        return base
+    default = Path(DEFAULT_NAMES[field])
+    suffix = Path(base[-20:]).suffix if base and "\x00" not in base else ""
+    return default.stem + (suffix if suffix.isascii() and suffix[1:].isalnum() else default.suffix)
 
 
 def elevation_profile(

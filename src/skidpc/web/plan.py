@@ -36,6 +36,7 @@ from starlette.datastructures import UploadFile
 from ..units import UnitSystem
 from .limits import MAX_PLAN_CELLS, check_raw_size, too_large
 from .middleware import UPLOAD_ENDPOINTS, ScenarioProblemError
+from .terrain import clipped
 
 PATH, DEM_PATH = "/api/plan", "/api/plan/dem"
 MAX_UPLOAD_BYTES = UPLOAD_ENDPOINTS[PATH]
@@ -293,10 +294,16 @@ async def read_upload(
         for key in set(form.keys()):
             values = form.getlist(key)
             if len(values) > 1:
-                raise _refuse(f"{key}: given {len(values)} times; give it once", "Invalid upload")
+                raise _refuse(
+                    f"{clipped(key)}: given {len(values)} times; give it once", "Invalid upload"
+                )
             value = values[0]
             if key not in FILE_FIELDS + TEXT_FIELDS:
-                raise _refuse(f"{key}: not a field of the plan", "Invalid upload")
+                raise _refuse(
+                    f"{clipped(key)}: not a field of the plan (fields: "
+                    f"{', '.join(FILE_FIELDS + TEXT_FIELDS)})",
+                    "Invalid upload",
+                )
             if isinstance(value, UploadFile):
                 if key not in FILE_FIELDS:
                     raise _refuse(f"{key}: give text, not a file", "Invalid upload")

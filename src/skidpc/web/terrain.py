@@ -24,7 +24,10 @@ from typing import Any
 from fastapi import FastAPI, Request
 from fastapi.responses import JSONResponse, Response
 from starlette.datastructures import UploadFile
+from starlette.exceptions import HTTPException
+from starlette.formparsers import MultiPartException
 
+from .limits import too_large
 from .middleware import UPLOAD_ENDPOINTS, ScenarioProblemError
 
 PATH = "/api/profile"
@@ -83,7 +86,59 @@ def form_of(
         sent = True
         return {"type": "http.request", "body": body, "more_body": False}
 
-    return asyncio.run((reader or read_form)(Request(scope, receive)))
+    try:
+        return asyncio.run((reader or read_form)(Request(scope, receive)))
+    except MultiPartException as exc:
+        raise form_refusal(exc.message, exc.__cause__) from None
+    except HTTPException as exc:  # the parser's refusal when the scope has an app
+        raise form_refusal(str(exc.detail)) from None
+    except (ValueError, KeyError) as exc:  # a parser's own (FormParserError), unwrapped
+        raise form_refusal("Invalid multipart data.", exc) from None
+
+
+#: Words of the form parser's refusals of a form larger than the endpoint takes (413).
+TOO_LARGE_WORDS = ("Too many", "exceeded maximum size")
+
+
+def form_refusal(message: str, cause: BaseException | None = None) -> ScenarioProblemError:
+    """The refusal of a multipart body the form parser could not read (Starlette's
+    ``MultiPartException``: no boundary, a part without a Content-Disposition name, a
+    header too long, ...): 422 naming the body and the parser's reason, or 413 for more
+    fields, files or bytes in a part than the endpoint takes."""
+    reason = clipped(message.strip().rstrip("."))
+    reason = PARSER_REASONS.get(reason, reason)
+    detail = clipped(str(cause)) if cause is not None and str(cause) else ""
+    if detail and isinstance(cause, KeyError):
+        detail = f"no {detail}"
+    if detail == "Maximum header size exceeded":
+        detail = "a part's header, with its field name and file name, is too long"
+    if any(words in message for words in TOO_LARGE_WORDS):
+        return too_large([f"body: {reason} (a multipart form)"])
+    line = f"body: not a multipart/form-data body that can be read: {reason}"
+    return ScenarioProblemError([f"{line} ({detail})" if detail else line], 422, UPLOAD_TITLE)
+
+
+#: The form parser's reasons, as the refusal says them.
+PARSER_REASONS = {
+    "Missing boundary in multipart": (
+        "the Content-Type names no boundary (send multipart/form-data; boundary=...)"
+    ),
+    'The Content-Disposition header field "name" must be provided': (
+        'a part has no Content-Disposition: form-data; name="..." header'
+    ),
+    "Invalid multipart data": "its parts are malformed",
+}
+
+
+#: Characters of a field name or value echoed in a refusal, at most (then "…").
+MAX_ECHO = 100
+
+
+def clipped(text: str) -> str:
+    """``text``'s first line, at most :data:`MAX_ECHO` characters (then "…")."""
+    lines = text.strip().splitlines()
+    line = lines[0] if lines else ""
+    return line if len(line) <= MAX_ECHO else line[: MAX_ECHO - 1] + "…"
 
 
 async def read_form(request: Request) -> tuple[dict[str, tuple[str | None, bytes]], dict[str, str]]:
@@ -97,13 +152,13 @@ async def read_form(request: Request) -> tuple[dict[str, tuple[str | None, bytes
             values = form.getlist(key)
             if len(values) > 1:
                 raise ScenarioProblemError(
-                    [f"{key}: given {len(values)} times; give it once"], 422, UPLOAD_TITLE
+                    [f"{clipped(key)}: given {len(values)} times; give it once"], 422, UPLOAD_TITLE
                 )
             value = values[0]
             if isinstance(value, UploadFile):
                 if key not in FILE_FIELDS:
                     raise ScenarioProblemError(
-                        [f"{key}: not a file field (files: {', '.join(FILE_FIELDS)})"],
+                        [f"{clipped(key)}: not a file field (files: {', '.join(FILE_FIELDS)})"],
                         422,
                         UPLOAD_TITLE,
                     )
