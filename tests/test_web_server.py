@@ -75,8 +75,13 @@ def server() -> Iterator[tuple[str, subprocess.Popen[bytes]]]:
         _stop(proc)
 
 
+#: Heavy uncertainty checks sent at once beside the ordinary client.
+HEAVY_CHECKS = 12
+
+
 def heavy_check() -> bytes:
-    """/api/check of 10,000 invalid segments: about 6 s of validation."""
+    """/api/check of 10,000 invalid segments: about 1 s of validation (6 s before the
+    refusal's lines were made once each in a dict)."""
     segs = EXAMPLE["segment"]
     bad = [dict(segs[i % 3], cone_index=-1, slope=900) for i in range(10_000)]
     return json.dumps({**EXAMPLE, "segment": bad}).encode()
@@ -116,10 +121,10 @@ def test_an_ordinary_request_is_answered_while_20_heavy_ones_run(
             assert vehicles.status_code == 200
     assert len(answered) < HEAVY, "the heavy requests were done before the ordinary ones"
     # three ordinary requests in a row, each in well under a second on a quiet machine,
-    # while the heavy ones take 6 s each two at a time. Behind them in one queue the first
-    # three would wait 6 s at least (one heavy request's time); 4 s tells the two apart and
-    # leaves room for the ordinary ones' share of 2 CPUs that both heavy ones keep busy
-    # (2.05 s were measured once on a loaded machine)
+    # while the heavy ones take about 1 s each two at a time. Behind them in one queue the
+    # first three would wait for the 18 waiting ones, 9 s at least; 4 s tells the two
+    # apart and leaves room for the ordinary ones' share of 2 CPUs that both heavy ones
+    # keep busy (2.05 s were measured once on a loaded machine)
     assert max(times) < 4.0, times
 
 
@@ -138,10 +143,10 @@ def test_the_uncertainty_check_of_a_heavy_trail_stalls_no_other_request(
             )
             answered.append(r.status_code)
 
-    threads = [threading.Thread(target=send, daemon=True) for _ in range(3)]
+    threads = [threading.Thread(target=send, daemon=True) for _ in range(HEAVY_CHECKS)]
     for t in threads:
         t.start()
-    time.sleep(1.5)  # the three are validating (6 s each) or waiting
+    time.sleep(0.5)  # two are validating (about 1 s each), the others wait
     with httpx.Client(base_url=url, timeout=30) as http:
         t0 = time.perf_counter()
         assert http.get("/api/vehicles").status_code == 200
@@ -152,9 +157,9 @@ def test_the_uncertainty_check_of_a_heavy_trail_stalls_no_other_request(
         )
         took = time.perf_counter() - t0
     assert small.status_code == 200 and small.json() == {"ok": True, "problems": []}
-    assert len(answered) < 3
-    # behind the third heavy one in one queue: 6 s at least; 4 s leaves room for the CPU
-    # share of a loaded 2-CPU machine, as above
+    assert len(answered) < HEAVY_CHECKS
+    # behind the heavy ones in one queue: 12 of about 1 s, two at a time, 6 s at least;
+    # 4 s leaves room for the CPU share of a loaded 2-CPU machine, as above
     assert took < 4.0, took
 
 
@@ -179,7 +184,7 @@ def test_sigterm_ends_the_server_and_its_workers_cleanly() -> None:
                 )
 
         threading.Thread(target=send, daemon=True).start()
-        time.sleep(1.5)
+        time.sleep(0.3)  # the check (about 1 s) in flight
         t0 = time.monotonic()
         proc.send_signal(signal.SIGTERM)
         _, err = proc.communicate(timeout=30)

@@ -32,6 +32,7 @@ from ..results import BrakedWheeledDirection, RunResult
 from ..scenario import FIELD_QUANTITIES, Scenario, ScenarioError, scenario_in_units
 from ..scenario.errors import shown
 from ..trail import profile
+from ..travel import SIGN_CONVENTION, travel_line
 from ..units import UNIT_LABELS, label
 from .limits import capped, check_budget, check_raw_size
 from .middleware import ScenarioProblemError
@@ -119,8 +120,11 @@ def report_json(
     """What the page shows of a run, rendered by the library from one evaluation: the
     result JSON, the results grid and the production summary as rows (the tables of
     ``skidpc run``), the rut curves (when the scenario asks for rut depth), the trail
-    profile, the braking rows of the grid (:func:`braking_rows`) and the unit labels of the
-    result's system."""
+    profile, the braking rows of the grid (:func:`braking_rows`), the unit labels of the
+    result's system, and the lines ``skidpc run`` prints under the grid: the travel check
+    (``travel``, :func:`skidpc.travel.travel_line` in the result's units) and the slopes'
+    sign convention (``sign_convention``). A profile that looks listed from the landing is
+    a warning among the result's diagnostics (``profile_looks_reversed``), as in the CLI."""
     result, curves, limits = rut_curves(sc, units)
     u = result.units
 
@@ -145,6 +149,9 @@ def report_json(
         # every segment's inputs in the result's units, reached or not: the grid shows
         # them for the segments a failed run did not reach
         "inputs": [{k: s.get(k) for k in ("distance", "slope", "cone_index")} for s in segments],
+        # under the grid, as ``skidpc run`` prints them
+        "travel": travel_line(sc, u),
+        "sign_convention": SIGN_CONVENTION,
     }
 
 

@@ -1640,6 +1640,9 @@ ${GEAR_COLS.map((c) => `<th scope="col">${esc(c.label)} <span class="u">${esc(ge
     }
 
     renderPaged();
+    // under the grid, as skidpc run prints them: the travel check and the sign convention
+    $("travel").textContent = report.travel || "";
+    $("sign-convention").textContent = report.sign_convention || "";
     // summary
     const srows = report.summary;
     $("summary").innerHTML = srows.length
