@@ -23,6 +23,7 @@ Modules: :mod:`.cells` (reading cells), :mod:`.files` (tables on disk), :mod:`.m
 
 from __future__ import annotations
 
+import errno
 import math
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -163,7 +164,7 @@ class _Bases:
         else:
             source_name, path = source, self.root / source
         if source not in self.raw:
-            self.raw[source] = read_raw(path)
+            self.raw[source] = _read_file(path, source_name)
         return self.raw[source], source_name
 
     def given(self) -> UncertainScenario | None:
@@ -200,6 +201,29 @@ class _Bases:
         if not fixed:
             return unc
         return UncertainScenario(unc.scenario.replace(dict(fixed)), unc.distributions)
+
+
+#: Characters of a scenario cell a refusal shows (the rest is counted, not echoed).
+SHOWN_NAME = 100
+
+
+def _read_file(path: Path, name: str) -> Any:
+    """``read_raw`` of a scenario file; a name that cannot be looked up (a part of it
+    over 255 bytes, a NUL byte) is refused as a :class:`ScenarioError` of the
+    ``scenario`` cell, a line with at most :data:`SHOWN_NAME` characters of the name."""
+    try:
+        return read_raw(path)
+    except (OSError, ValueError) as exc:
+        if isinstance(exc, OSError) and exc.errno == errno.ENAMETOOLONG:
+            why = "the name is too long (a part of it over 255 bytes)"
+        elif isinstance(exc, OSError):
+            why = f"cannot be read ({exc.strerror or exc})"
+        else:
+            why = f"is not a usable file name ({exc})"
+        shown = repr(name[:SHOWN_NAME])
+        if len(name) > SHOWN_NAME:
+            shown += f"… ({len(name)} characters)"
+        raise ScenarioError(SCENARIO, [f"{SCENARIO} = {shown}: {why}"]) from None
 
 
 def _names(table: pd.DataFrame, column: str) -> list[str | None]:

@@ -206,15 +206,18 @@ def batch_command(
     when some failed or were refused, 2 for a bad table or option."""
     from ..batch import TableError, read_table, run_batch
     from ..scenario import ScenarioError
+    from .files import lookup_problem, output_problem, shown
 
+    for option, given in (("", table), ("--scenario ", scenario), ("-o ", output)):
+        if given is not None and (problem := lookup_problem(given)) is not None:
+            raise fail_invalid(f"{option}{shown(given)}: {problem}")  # a name too long
     _check_options(output, workers, dask)
-    if output is not None:  # not onto the table or the base scenario
-        from .files import output_problem
-
+    if output is not None:  # not onto the table, the base scenario or the user's files
         problem = output_problem(
             output,
             [table, *([scenario] if scenario else [])],
             what="an input (the table or --scenario)",
+            catalog=catalog,
         )
         if problem is not None:
             raise fail_invalid(problem)

@@ -8,6 +8,7 @@ from __future__ import annotations
 import re
 import sys
 from collections.abc import Callable, Iterable, Sequence
+from contextvars import ContextVar
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, Any, Literal
 
@@ -28,6 +29,8 @@ EXIT_OK, EXIT_MODEL_ERROR, EXIT_INVALID = 0, 1, 2
 #: The catalogue's environment variable, ``skidpc.catalogue.ENV_VAR`` (not imported from
 #: there: the catalogue loads the scenario schema, which ``--help`` does not need).
 CATALOG_ENV_VAR = "SKIDPC_CATALOG"
+#: The tire table's environment variable, ``skidpc.tire_table.ENV_VAR`` (likewise).
+TIRES_ENV_VAR = "SKIDPC_TIRES"
 
 
 #: The choices of the options (typer lists them in --help and refuses any other).
@@ -105,12 +108,31 @@ class _PlainHelp:
         return params
 
 
+#: The running command's ``--catalog`` folders (None outside a command, or when it has
+#: none): :func:`skidpc.cli.files.user_inputs` protects their machine files from ``-o``
+#: in every command that takes the option.
+_CATALOG: ContextVar[list[Path] | None] = ContextVar("skidpc_catalog", default=None)
+
+
+def given_catalog() -> list[Path] | None:
+    """The ``--catalog`` folders of the command that is running (None when none)."""
+    return _CATALOG.get()
+
+
 class Command(_PlainHelp, TyperCommand):
     """Every skidpc command (``cls=Command``)."""
 
     def __init__(self, *args: Any, **kwargs: Any) -> None:
         super().__init__(*args, **kwargs)
         self._escape_help()
+
+    def invoke(self, ctx: Any) -> Any:
+        folders = ctx.params.get("catalog")
+        token = _CATALOG.set([Path(f) for f in folders] if folders else None)
+        try:
+            return super().invoke(ctx)
+        finally:
+            _CATALOG.reset(token)
 
 
 class Group(_PlainHelp, TyperGroup):

@@ -106,7 +106,7 @@ def compare_command(
     weight_of = per_preset("--turn-weight", turn_weights, presets)
     from .files import check_files
 
-    check_files([scenario], [("-o", output)])
+    check_files([scenario], [("-o", output)], catalog=catalog)
     ((path, sc),) = load_all([scenario], catalog)  # the trail itself must be valid
     raw = read_raw(path)
 
@@ -166,11 +166,15 @@ def unit_command(
     from .files import check_files
 
     fmt = output_format(fmt, output, ("table", "json", "csv", "xlsx"))  # type: ignore[assignment]
-    check_files([file], [("-o", output)])  # missing, empty, binary input; -o onto it
+    check_files([file], [("-o", output)], catalog=catalog)  # a bad input; -o onto it
     try:
         unit_file, scenarios = load_unit(file, resolver(catalog))
     except ScenarioError as exc:
         raise fail_invalid(exc.report()) from None
+    # the trails' scenario files are inputs too (read, so -o is checked only now)
+    read = [file.parent / t.scenario for t in unit_file.trail if t.scenario is not None]
+    words = "a trail scenario of the sale unit"
+    check_files([], [("-o", output)], others=[(f, words) for f in read], catalog=catalog)
     unit = analyse_unit(unit_file, scenarios)
     trails = [t.trail for t in unit.trails]
     if fmt == "json":

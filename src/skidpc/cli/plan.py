@@ -9,6 +9,7 @@ reach a landing.
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, Any, Literal
 
@@ -132,16 +133,113 @@ def plan_command(
         "elevation_units": elevation_units,
         "trail_area": trail_area,
     }
+    named = [
+        ("", scenario),
+        ("--dem", dem),
+        ("--boundary", boundary),
+        ("--cone-index-raster", cone_index_raster),
+        ("--volume-raster", volume_raster),
+        ("--exclude", exclude),
+        ("--units-file", units_file),
+    ]
+    _check_names(output, named)
     try:
         points = [parse_landing(text) for text in landing or []]
         check_outdir(output)
     except PlanError as exc:
         raise fail_invalid(str(exc)) from None
+    _check_not_written(output, named, units_file is not None, catalog)
     sc = load_all([scenario], catalog)[0][1]
     if units_file is None:
         _one(sc, dem, points, boundary, options, output, not no_picture)
     else:
         _forest(sc, dem, points, units_file, options, output, not no_picture, (workers, dask))
+
+
+#: The files plan writes in its -o folder (:func:`skidpc.plan.outputs.write_outputs`),
+#: besides a cost raster per volume unit (``cost_per_m3.tif``, …); with --units-file,
+#: these in a folder per unit, and ``forest.json``.
+PLAN_FILES = frozenset(
+    {
+        "turn_time.tif",
+        "reason.tif",
+        "traffic.tif",
+        "rut_depth.tif",
+        "skid_distance.tif",
+        "landing.tif",
+        "trails.geojson",
+        "plan.png",
+        "summary.json",
+    }
+)
+FOREST_FILE = "forest.json"
+_COST_RASTER = re.compile(r"cost_per_[A-Za-z0-9]+\.tif")
+
+
+def plan_writes(name: str) -> bool:
+    """Whether plan writes a file of this name in its folder (of one unit)."""
+    return name in PLAN_FILES or _COST_RASTER.fullmatch(name) is not None
+
+
+def _written(output: Path, forest: bool) -> list[Path]:
+    """The files in ``output`` (and, for a forest, in its folders) that plan would write
+    over: those of :func:`plan_writes`' names, and ``forest.json``."""
+    found: list[Path] = []
+    try:
+        if not output.is_dir():
+            return []
+        for path in output.iterdir():
+            if plan_writes(path.name) or (forest and path.name == FOREST_FILE):
+                found.append(path)
+            elif forest and path.is_dir():
+                found += [p for p in path.iterdir() if plan_writes(p.name)]
+    except OSError:
+        pass  # a folder that cannot be listed holds nothing plan can write over
+    return found
+
+
+def _label(option: str, path: Path) -> str:
+    from .files import shown
+
+    return f"{option} {shown(path)}" if option else shown(path)
+
+
+def _check_names(output: Path, named: list[tuple[str, Path | None]]) -> None:
+    """Exit 2 in one line when a file's name cannot be looked up (too long, a loop)."""
+    from .files import lookup_problem
+
+    for option, path in [("-o", output), *named]:
+        problem = None if path is None else lookup_problem(path)
+        if problem is not None:
+            assert path is not None
+            raise fail_invalid(f"{_label(option, path)}: {problem}")
+
+
+def _check_not_written(
+    output: Path, named: list[tuple[str, Path | None]], forest: bool, catalog: list[Path] | None
+) -> None:
+    """Exit 2 in one line when plan would write one of its outputs over an input: the
+    DEM, the boundary, a raster, the scenario named on the line (``--dem out/turn_time.tif
+    -o out``), or one of the user's catalogue machines or tire tables."""
+    from .files import same_file, shown, user_inputs
+
+    targets = _written(output, forest)
+    if not targets:
+        return
+    for option, path in named:
+        for target in targets:
+            if path is not None and same_file(target, path):
+                raise fail_invalid(
+                    f"{_label(option, path)}: is {target.relative_to(output)}, one of the files "
+                    f"plan writes in -o {shown(output)}; refusing to overwrite it"
+                )
+    for path, words in user_inputs(catalog):
+        for target in targets:
+            if same_file(target, path):
+                raise fail_invalid(
+                    f"-o {shown(output)}: plan writes {target.relative_to(output)} there, "
+                    f"which is {words}; refusing to overwrite it"
+                )
 
 
 def _one(

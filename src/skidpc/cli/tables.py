@@ -15,6 +15,14 @@ def _out(text: str, output: OutputOption) -> None:
     emit(text, output)
 
 
+def _check_output(output: OutputOption) -> None:
+    """Exit 2 in one line when ``-o`` cannot be written, or is one of the user's files (a
+    tire table of ``$SKIDPC_TIRES``, a catalogue machine)."""
+    from .files import check_files
+
+    check_files([], [("-o", output)])
+
+
 def tires_command(
     size: Annotated[
         str | None, typer.Option("--size", help='Only this size, e.g. "23.1-26".')
@@ -27,6 +35,7 @@ def tires_command(
     from ..tire_table import normalize_size, rows_of_size, tire_table
     from ..units import input_from_us, label
 
+    _check_output(output)  # not onto $SKIDPC_TIRES' table, which this command reads
     rows = list(tire_table()) if size is None else rows_of_size(size)
     if size is not None and not rows:
         sizes = sorted({normalize_size(r.size) for r in tire_table()})
@@ -82,6 +91,7 @@ def surfaces_command(
     from ..surfaces import surfaces
     from ..units import input_from_us, label
 
+    _check_output(output)
     unit = label("speed", units)
     rows = [(s, c) for s in surfaces().values() for c in s.families.values()]
     if fmt == "json":
@@ -129,6 +139,7 @@ def terminal_times_command(
 
     from ..surfaces import terminal_times
 
+    _check_output(output)
     rows = terminal_times()
     if fmt == "json":
         return _out(json.dumps([asdict(t) for t in rows], indent=2) + "\n", output)
