@@ -90,3 +90,12 @@ def test_a_long_name_is_echoed_cut_to_the_limit(call: Callable[[], Any]) -> None
     for line in refused.value.problems:
         longest = max(len(run) for run in re.findall("[a-z]+", line))
         assert longest <= MAX_ECHO, line[:200]
+
+
+def test_a_file_name_too_long_for_the_system_is_refused_cut() -> None:
+    """A name of 300 bytes (over the 255 of a file name): refused naming it cut to 100
+    characters, as a sale unit's trail file too (skidpc unit reads it with load)."""
+    with pytest.raises(skidpc.ScenarioError) as refused:
+        skidpc.load("x" * 300 + ".toml")
+    assert refused.value.source == "x" * 99 + "…"
+    assert refused.value.problems == ["cannot be looked up (File name too long)"]

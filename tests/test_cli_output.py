@@ -309,3 +309,9 @@ def test_british_spellings_of_a_field_and_a_kind_are_answered() -> None:
         "'rubber_tired_skidder'?; allowed: tracked_skidder, rubber_tired_skidder, forwarder, "
         "clambunk_skidder"
     ]
+
+
+def test_a_table_format_with_a_csv_name_asks_for_a_name_that_exists() -> None:
+    r = runner.invoke(app, ["run", CABLE, "--format", "table", "-o", "y.csv"])
+    assert r.exit_code == 2
+    assert "give -o a .txt name (or any other), or leave --format out" in r.output

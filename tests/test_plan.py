@@ -296,6 +296,7 @@ def test_the_command_writes_georeferenced_outputs(tmp_path: Path) -> None:
     )  # fmt: skip
     assert res.exit_code == 0, res.output
     assert "reachable 4.0 of 4.0 ha" in res.output
+    assert res.output.count(f"wrote {out}") == 1  # the one line of -o, as everywhere
     for name in ("turn_time", "cost_per_m3", "reason", "traffic", "rut_depth"):
         with rasterio.open(out / f"{name}.tif") as ds, rasterio.open(dem) as src:
             assert ds.crs == src.crs and ds.transform == src.transform
@@ -422,6 +423,7 @@ def test_a_forest_on_dask_equals_its_units_one_by_one(tmp_path: Path) -> None:
         "--volume", 150, "--no-picture", "-o", out,
     )  # fmt: skip
     assert res.exit_code == 0, res.output
+    assert res.output.count(f"wrote {out}") == 1
     forest = json.loads((out / "forest.json").read_text())
     assert set(forest["units"]) == {"north", "east"}
     assert (out / "east" / "turn_time.tif").exists()

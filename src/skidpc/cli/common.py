@@ -181,9 +181,10 @@ def output_format(fmt: str | None, output: Path | None, allowed: Sequence[str]) 
             )
         return named or "table"
     if named is not None and named != fmt:
+        suffix = "a .txt name (or any other)" if fmt == "table" else f"a .{fmt} name"
         raise fail_invalid(
             f"-o {output} names a .{named} file but --format is {fmt}: "
-            f"give -o a .{fmt} name, or leave --format out"
+            f"give -o {suffix}, or leave --format out"
         )
     return fmt
 

@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING, Annotated, Any, Literal
 
 import typer
 
-from .common import EXIT_MODEL_ERROR, CatalogOption, fail_invalid, load_all, say
+from .common import EXIT_MODEL_ERROR, CatalogOption, fail_invalid, load_all, say, wrote
 
 if TYPE_CHECKING:  # pragma: no cover
     from ..plan import PlanResult
@@ -258,7 +258,8 @@ def _one(
     except PlanError as exc:
         raise fail_invalid(str(exc)) from None
     write_outputs(result, output, picture=picture)
-    _report(result, output)
+    _report(result)
+    wrote(output)  # the one line of -o, as every command prints it
     if not result.summary.get("reachable_area_ha"):
         raise typer.Exit(EXIT_MODEL_ERROR)
 
@@ -287,13 +288,16 @@ def _forest(
     output.mkdir(exist_ok=True)
     for name, result in results:
         write_outputs(result, output / name, picture=picture)
-        _report(result, output / name, name)
+        _report(result, name)
     forest = forest_summary(results)
     (output / "forest.json").write_text(json.dumps(forest, indent=2) + "\n")
-    say(f"{len(results)} units; forest totals in {output / 'forest.json'}")
+    say(
+        f"{len(results)} units; forest totals in {output / 'forest.json'}, each unit's files in its folder"
+    )
+    wrote(output)
 
 
-def _report(result: PlanResult, folder: Path, name: str | None = None) -> None:
+def _report(result: PlanResult, name: str | None = None) -> None:
     s = result.summary
     length = s["length_unit"]
 
@@ -309,7 +313,7 @@ def _report(result: PlanResult, folder: Path, name: str | None = None) -> None:
         f"  {n('turns', 0)} turns, {n('machine_hours')} machine hours, cost ${n('cost', 0)}"
         + (f", ${n(cost, 2)} per {cost.removeprefix('cost_per_')}" if cost else ""),
         f"  trails {n('trail_length', 0)} {length}, over the rut limit "
-        f"{n('area_over_rut_limit_ha', 2)} ha; files in {folder}",
+        f"{n('area_over_rut_limit_ha', 2)} ha",
     ]
     if s.get("unreachable_by_reason"):
         why = ", ".join(f"{k} {v}" for k, v in s["unreachable_by_reason"].items())

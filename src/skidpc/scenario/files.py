@@ -10,7 +10,7 @@ from typing import Any, Literal
 
 from .convert import vehicle_from_us
 from .distributions import Distributions, split_distributions
-from .errors import BRITISH, ScenarioError, close_match, shown
+from .errors import BRITISH, ScenarioError, close_match, cut, shown
 from .schema import Scenario
 from .validate import validate_scenario
 
@@ -55,7 +55,12 @@ def _parse_json(text: str, source: str) -> Any:
 def read_raw(path: Path) -> Any:
     """Read a .toml or .json file into plain data; raise :class:`ScenarioError`."""
     source = str(path)
-    if not path.exists():
+    try:
+        exists = path.exists()
+    except (OSError, ValueError) as exc:  # a part over 255 bytes, a loop of links, a NUL
+        reason = getattr(exc, "strerror", None) or str(exc)
+        raise ScenarioError(cut(source), [f"cannot be looked up ({reason})"]) from None
+    if not exists:
         raise ScenarioError(source, ["file not found"])
     if path.is_dir():
         raise ScenarioError(source, ["is a folder, not a scenario file"])
