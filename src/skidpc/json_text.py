@@ -46,3 +46,18 @@ def finite_json_text(data: Any, indent: int = 2) -> str:
 
     text: str = to_json(data, indent=indent, ensure_ascii=True, inf_nan_mode="null").decode()
     return text
+
+
+def provenance(
+    quantity_units: dict[str, dict[str, str]], source: str | None = None
+) -> dict[str, Any]:
+    """The keys each JSON output ends with (additions to the contract, never renames):
+    ``skidpc_version``, ``source`` (the scenario's file, when known) and
+    ``quantity_units`` (the unit of every quantity, per table of the output)."""
+    from ._version import VERSION
+
+    data: dict[str, Any] = {"skidpc_version": VERSION}
+    if source is not None:
+        data["source"] = source
+    data["quantity_units"] = quantity_units
+    return data

@@ -17,9 +17,8 @@ from pydantic import (
     model_serializer,
 )
 
-from ._version import VERSION
 from .frames import SEGMENT_FIELDS
-from .json_text import finite_json, finite_json_text
+from .json_text import finite_json, finite_json_text, provenance
 from .units import (
     INPUT_UNITS,
     M3_PER_CCF,
@@ -28,7 +27,7 @@ from .units import (
     input_from_us,
     label,
     output_factor,
-    unit_of,
+    units_table,
 )
 
 Severity = Literal["error", "warning", "info"]
@@ -58,24 +57,6 @@ def _copied(obj: Any, values: dict[str, Any]) -> Any:
     _setattr(m, "__pydantic_extra__", None)
     _setattr(m, "__pydantic_private__", None)
     return m
-
-
-def provenance(
-    quantity_units: dict[str, dict[str, str]], source: str | None = None
-) -> dict[str, Any]:
-    """The keys each JSON output ends with (additions to the contract, never renames):
-    ``skidpc_version``, ``source`` (the scenario's file, when known) and
-    ``quantity_units`` (the unit of every quantity, per table of the output)."""
-    data: dict[str, Any] = {"skidpc_version": VERSION}
-    if source is not None:
-        data["source"] = source
-    data["quantity_units"] = quantity_units
-    return data
-
-
-def units_table(model: Any, names: Iterable[str], system: UnitSystem) -> dict[str, str]:
-    """``{field: unit}`` of the fields ``names`` of a result table that have a unit."""
-    return {n: u for n in names if (u := unit_of(model, n, system)) is not None}
 
 
 _FACTORS: dict[UnitSystem, dict[str, float]] = {}

@@ -8,6 +8,7 @@ and a result is converted once, when it is written. Nothing inside
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from functools import cache
 from typing import TYPE_CHECKING, Any, Literal
 
@@ -196,3 +197,8 @@ def unit_of(model: Any, field: str, system: UnitSystem) -> str | None:
     if kind is not None:
         return label(kind, system)
     return PLAIN_UNITS.get(field)
+
+
+def units_table(model: Any, names: Iterable[str], system: UnitSystem) -> dict[str, str]:
+    """``{field: unit}`` of the fields ``names`` of a result table that have a unit."""
+    return {n: u for n in names if (u := unit_of(model, n, system)) is not None}
