@@ -109,3 +109,33 @@ def test_modules_and_functions_stay_small() -> None:
                 if length > 80:
                     too_big.append(f"{name}:{node.lineno} {node.name}: {length} lines")
     assert too_big == []
+
+
+def test_page_scripts_stay_small_and_are_all_loaded() -> None:
+    # The same rule for the page's JavaScript (issue 22): no file over 600 lines, and every
+    # file is loaded: index.html names its scripts (app.js as the entry ES module), each
+    # module is imported by a script the page loads, and the server serves each one.
+    from skidpc.web.app import ASSETS
+
+    static = ROOT / "src" / "skidpc" / "web" / "static"
+    too_big = [
+        f"{path.relative_to(static)}: {n} lines"
+        for path in sorted(static.rglob("*.js"))
+        if (n := len(path.read_text(encoding="utf-8").splitlines())) > 600
+    ]
+    assert too_big == []
+    scripts = {path.name: path.read_text(encoding="utf-8") for path in static.glob("*.js")}
+    html = (static / "index.html").read_text(encoding="utf-8")
+    tags = re.findall(r"<script\b([^>]*)>", html)
+    assert any('type="module"' in t and 'src="/static/app.js"' in t for t in tags)
+    loaded = {m for t in tags for m in re.findall(r'src="/static/([\w.-]+\.js)"', t)}
+    todo = list(loaded)
+    while todo:
+        text = scripts[todo.pop()]
+        for name in re.findall(r'^(?:import|export)\b[^;]*?\bfrom "\./([\w.-]+\.js)";', text, re.M):
+            assert name in scripts, name
+            if name not in loaded:
+                loaded.add(name)
+                todo.append(name)
+    assert sorted(set(scripts) - loaded) == []
+    assert sorted(n for n in scripts if ASSETS.get(n) != "text/javascript") == []

@@ -400,7 +400,11 @@ def test_the_page_declares_no_unit() -> None:
     from skidpc.units import UNIT_LABELS
 
     static = resources.files("skidpc.web") / "static"
-    js = (static / "app.js").read_text(encoding="utf-8")
+    # the page's own code: app.js and the modules it is made of (those that export)
+    texts = [f.read_text(encoding="utf-8") for f in static.iterdir() if f.name.endswith(".js")]
+    modules = [t for t in texts if "\nexport " in t]
+    assert len(modules) > 5  # the modules are found
+    js = (static / "app.js").read_text(encoding="utf-8") + "".join(modules)
     html = (static / "index.html").read_text(encoding="utf-8")
     # a select's choices (the terrain panel's DEM elevation unit: m or ft) are values to
     # pick, not a field's unit label

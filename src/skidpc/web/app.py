@@ -91,6 +91,17 @@ STATIC = resources.files("skidpc.web") / "static"
 #: The page's assets: a fixed list, never a path from the request.
 ASSETS = {
     "app.js": "text/javascript",
+    "core.js": "text/javascript",
+    "specs.js": "text/javascript",
+    "form.js": "text/javascript",
+    "editing.js": "text/javascript",
+    "switching.js": "text/javascript",
+    "validation.js": "text/javascript",
+    "results.js": "text/javascript",
+    "maxload.js": "text/javascript",
+    "charts.js": "text/javascript",
+    "compare.js": "text/javascript",
+    "files.js": "text/javascript",
     "app.css": "text/css",
     "example.json": "application/json",
     "uncertainty.js": "text/javascript",
