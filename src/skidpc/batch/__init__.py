@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import errno
 import math
+import os
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -212,7 +213,10 @@ def _read_file(path: Path, name: str) -> Any:
     over 255 bytes, a NUL byte) is refused as a :class:`ScenarioError` of the
     ``scenario`` cell, a line with at most :data:`SHOWN_NAME` characters of the name."""
     try:
+        os.stat(path)  # looked up first: read_raw would word it without the cell's name
         return read_raw(path)
+    except (FileNotFoundError, NotADirectoryError):
+        return read_raw(path)  # "file not found", in read_raw's words
     except (OSError, ValueError) as exc:
         if isinstance(exc, OSError) and exc.errno == errno.ENAMETOOLONG:
             why = "the name is too long (a part of it over 255 bytes)"
