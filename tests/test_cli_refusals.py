@@ -90,3 +90,36 @@ def test_many_bad_segments_give_each_line_once_in_order_and_the_count() -> None:
     assert exc.problems[5].startswith("segment[2].distance = -1: ")
     assert len(set(exc.problems)) == len(exc.problems)
     assert exc.problems[-1].startswith("… and ")
+
+
+@pytest.mark.parametrize("suffix", [".json", ".toml"])
+def test_a_parameter_nested_too_deep_for_the_parser_is_named_by_its_path(
+    tmp_path: Path, suffix: str
+) -> None:
+    """A distribution's mean nested 5,000 lists deep: the parser gives up (RecursionError),
+    and the refusal says where the file goes deeper than a scenario may (32 levels)."""
+    import json
+    import tomllib
+
+    import skidpc
+
+    from .conftest import EXAMPLES
+
+    deep = "[" * 5000 + "1" + "]" * 5000
+    text = (EXAMPLES / "cable_skidder.toml").read_text()
+    if suffix == ".toml":
+        text = text.replace(
+            "cone_index = 150", f'cone_index = {{ dist = "normal", mean = {deep}, sd = 1 }}', 1
+        )
+        assert text.count(deep) == 1
+    else:
+        data = tomllib.loads(text)
+        data["segment"][0]["cone_index"] = "DEEP"
+        text = json.dumps(data).replace('"DEEP"', f'{{"dist": "normal", "mean": {deep}, "sd": 1}}')
+    path = tmp_path / f"deep{suffix}"
+    path.write_text(text)
+    with pytest.raises(skidpc.ScenarioError) as refused:
+        skidpc.load(path)
+    (line,) = refused.value.problems
+    assert line.startswith("segment[1].cone_index.mean[1][1][1]"), line
+    assert line.endswith("…: nested more than 32 levels deep")

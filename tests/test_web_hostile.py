@@ -17,8 +17,8 @@ from typing import Any
 import pytest
 from fastapi.testclient import TestClient
 
+from skidpc.scenario.shape import MAX_DEPTH, MAX_DIGITS, json_shape_problems
 from skidpc.web.app import create_app
-from skidpc.web.bodies import MAX_DEPTH, MAX_DIGITS, json_shape_problems
 from skidpc.web.limits import Analyses
 
 from .conftest import EXAMPLES

@@ -34,11 +34,40 @@ def parse_text(text: str, fmt: Literal["toml", "json"], source: str = "scenario"
     except tomllib.TOMLDecodeError as exc:
         raise ScenarioError(source, [f"not valid TOML: {exc}"]) from None
     except RecursionError:
-        raise ScenarioError(source, [f"not a scenario: nested too deeply ({fmt})"]) from None
+        raise ScenarioError(source, _too_deep(text, fmt)) from None
     except ValueError as exc:  # e.g. an integer of more than 4,300 digits
         raise ScenarioError(
             source, [f"not valid {fmt.upper()}: a number too long to read ({exc})"]
         ) from None
+
+
+#: Frames TOML text too deep for the parser may take when it is read again to say where
+#: it goes too deep (tomllib is pure Python: its frames need no C stack).
+_DEEP_TOML_FRAMES = 20_000
+
+
+def _too_deep(text: str, fmt: Literal["toml", "json"]) -> list[str]:
+    """Where a text nested too deeply for the parser goes deeper than a scenario may
+    (``segment[1].cone_index.mean[1]…: nested more than 32 levels deep``): JSON by its
+    brackets (:func:`.shape.locate_shape_problems`), TOML read again with room to recurse
+    and its data walked (:func:`.shape.data_shape_problems`, iterative)."""
+    import sys
+
+    from .shape import data_shape_problems, locate_shape_problems
+
+    found: list[str] = []
+    if fmt == "json":
+        found = locate_shape_problems(text)
+    else:
+        limit = sys.getrecursionlimit()
+        try:
+            sys.setrecursionlimit(max(limit, _DEEP_TOML_FRAMES))
+            found = data_shape_problems(tomllib.loads(text))
+        except (RecursionError, tomllib.TOMLDecodeError, ValueError):
+            pass
+        finally:
+            sys.setrecursionlimit(limit)
+    return found or [f"not a scenario: nested too deeply ({fmt})"]
 
 
 def _parse_json(text: str, source: str) -> Any:

@@ -22,7 +22,7 @@ from ..api import load
 from ..compare import compare, machines_on_trail
 from ..plausibility import plausibility_warnings
 from ..scenario import ScenarioError
-from .bodies import data_shape_problems
+from ..scenario.shape import data_shape_problems
 from .limits import check_budget, check_raw_size
 from .middleware import ScenarioProblemError
 from .render import _preset, answer, to_json

@@ -8,7 +8,7 @@
   (``text/plain`` there: 415), bodies of at most :data:`MAX_BODY_BYTES` (413) that
   arrive within :data:`BODY_SECONDS` (408), and a JSON text in UTF-8, without a lone
   surrogate, nested at most 32 levels and without a number of more than 1,000 digits
-  (:mod:`.bodies`; else 422 naming the path: :func:`body_refusal`); the size of the
+  (:mod:`skidpc.scenario.shape`; else 422 naming the path: :func:`body_refusal`); the size of the
   body for the worker pool's lanes (:data:`REQUEST_BYTES`);
 - :class:`SecurityHeaders`: ``Content-Security-Policy`` (assets from the server only, no
   inline script), ``X-Content-Type-Options: nosniff``, ``Referrer-Policy: no-referrer``
@@ -36,7 +36,7 @@ from starlette.responses import Response
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
 from ..scenario.errors import has_lone_surrogate
-from .bodies import locate_shape_problems, shape_is_fine
+from ..scenario.shape import locate_shape_problems, shape_is_fine
 
 MAX_BODY_BYTES = 1_000_000
 #: Seconds a client has to send a request's whole body once its headers are in (then
@@ -275,7 +275,7 @@ def _refused_body(scope: Scope, title: str, problems: list[str]) -> Response:
 
 async def body_refusal(scope: Scope, body: bytes) -> Response | None:
     """The refusal of a JSON body with a lone surrogate (it cannot be encoded in an
-    answer), nested too deep or with a number too long to read (:mod:`.bodies`), naming
+    answer), nested too deep or with a number too long to read (:mod:`skidpc.scenario.shape`), naming
     the field; None when it passes. A text endpoint's body is JSON when it starts with
     ``{`` (as the endpoint reads it); a TOML file is checked where it is parsed."""
     path = scope["path"]

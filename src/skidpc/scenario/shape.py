@@ -1,4 +1,5 @@
-"""Limits on the shape of a JSON request body, checked before anything parses it.
+"""Limits on the shape of a JSON text (a request body, checked before anything parses
+it; a scenario file the parser could not read for its nesting, to say where).
 
 A scenario nests three or four levels (``{"segment": [{"cone_index": {"dist": ...}}]}``)
 and its numbers have a few digits; a body nested a thousand levels deep makes the
