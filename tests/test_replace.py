@@ -258,7 +258,8 @@ def test_deep_or_unreadable_input_is_a_scenario_error(tmp_path: Path) -> None:
         deep = [deep]
     with pytest.raises(ScenarioError, match="nested too deeply"):
         validate_scenario({"vehicle": {}, "operation": {}, "segment": deep})
-    with pytest.raises(ScenarioError, match="nested too deeply"):
+    # the parser gives up; the brackets say where the text goes deeper than 32 levels
+    with pytest.raises(ScenarioError, match=r"^scenario: scenario\[1\]\[1\].*nested more than 32"):
         parse_text("[" * 100_000, "json")
     with pytest.raises(ScenarioError, match="not valid TOML"):
         parse_text("a = [", "toml")

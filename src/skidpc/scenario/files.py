@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import re
 import tomllib
 from collections.abc import Mapping
 from pathlib import Path
@@ -56,8 +57,8 @@ def _too_deep(text: str, fmt: Literal["toml", "json"]) -> list[str]:
     from .shape import data_shape_problems, locate_shape_problems
 
     found: list[str] = []
-    if fmt == "json":
-        found = locate_shape_problems(text)
+    if fmt == "json":  # the locator names a request's top level "body"; a file's is its own
+        found = [re.sub(r"^body(?=[\[:])", "scenario", p) for p in locate_shape_problems(text)]
     else:
         limit = sys.getrecursionlimit()
         try:
