@@ -129,36 +129,34 @@ def mc_csv(data: Mapping[str, Any]) -> str:
     segment as ``loaded.speed``), its unit, mean, sd, p5, p50 and p95 over the successful
     draws; then the failure probabilities (``table`` ``failure``: all draws, then by code
     and segment)."""
+    from .uncertainty.montecarlo import summary_order
+
     mc = data["mc"]
     units = data.get("quantity_units", {})
-    header = ["table", "segment", "quantity", "unit", "mean", "sd", "p5", "p50", "p95"]
-    header.append("probability")
     stats = ("mean", "sd", "p5", "p50", "p95")
+    header = ["table", "segment", "quantity", "unit", *stats, "probability"]
+    no_stats = [None] * len(stats)
     rows: list[list[Any]] = []
 
     def add(table: str, segment: Any, name: str, unit: str, s: Mapping[str, Any] | None) -> None:
-        rows.append([table, segment, name, unit, *(None if s is None else s[k] for k in stats)])
-        rows[-1].append(None)
+        cells = no_stats if s is None else [s[k] for k in stats]
+        rows.append([table, segment, name, unit, *cells, None])
 
-    from .uncertainty.montecarlo import summary_order
-
+    summary_units = units.get("summary", {})
     for name in summary_order(list(mc["summary"]), data["units"]):
-        add("summary", None, name, units.get("summary", {}).get(name, ""), mc["summary"][name])
+        add("summary", None, name, summary_units.get(name, ""), mc["summary"][name])
     seg_units = units.get("segments", {})
     for seg in mc["segments"]:
-        for direction in ("loaded", "unloaded"):
-            for name, s in seg[direction].items():
-                key = f"{direction}.{name}"
-                add("segment", seg["index"], key, seg_units.get(key, ""), s)
-        add(
-            "segment",
-            seg["index"],
-            "rut_passes",
-            seg_units.get("rut_passes", ""),
-            seg["rut_passes"],
-        )
-    rows.append(["failure", None, "all", "", *([None] * len(stats)), mc["failure_probability"]])
-    for f in mc["failures"]:
-        rows.append(["failure", f["segment"], f["code"], "", *([None] * len(stats))])
-        rows[-1].append(f["probability"])
+        quantities = [
+            (f"{direction}.{name}", s)
+            for direction in ("loaded", "unloaded")
+            for name, s in seg[direction].items()
+        ]
+        for key, s in [*quantities, ("rut_passes", seg["rut_passes"])]:
+            add("segment", seg["index"], key, seg_units.get(key, ""), s)
+    rows.append(["failure", None, "all", "", *no_stats, mc["failure_probability"]])
+    rows += [
+        ["failure", f["segment"], f["code"], "", *no_stats, f["probability"]]
+        for f in mc["failures"]
+    ]
     return _csv(header, rows)

@@ -108,7 +108,7 @@ def validate_scenario(raw: Any, source: str = "scenario") -> Scenario:
         from .plausible import refusal_note
 
         note = refusal_note(raw)  # numbers in the other unit system often trip a rule
-        if note is None or note in exc.notes:
+        if note is None:
             raise
         raise ScenarioError(exc.source, exc.problems, exc.count, exc.what, [note]) from None
     us_form(sc, source)

@@ -25,6 +25,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import numpy.typing as npt
 
+from ..json_text import provenance
 from ..scenario import Scenario, ScenarioError, errors
 from ..scenario.errors import count_problem, count_text, evaluation_count
 from ..units import UnitSystem, label, output_factor
@@ -395,7 +396,7 @@ class MonteCarloResult:
             "title": self.title,
             "distributions": self.distributions.to_dict(),
             "mc": mc,
-            **_provenance(self.quantity_units(), self.source),
+            **provenance(self.quantity_units(), self.source),
         }
 
     def to_json(self, indent: int | None = 2) -> str:
@@ -539,9 +540,3 @@ def monte_carlo(
         samples=samples,
         outcome=o,
     )
-
-
-def _provenance(quantity_units: dict[str, dict[str, str]], source: str | None) -> dict[str, Any]:
-    from ..results import provenance
-
-    return provenance(quantity_units, source)

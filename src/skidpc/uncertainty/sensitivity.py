@@ -31,6 +31,7 @@ import numpy as np
 import numpy.typing as npt
 
 from ..api import SUMMARY_FIELDS
+from ..json_text import provenance
 from ..scenario import ScenarioError
 from ..scenario.errors import count_problem, shown
 from ..units import UnitSystem
@@ -116,7 +117,7 @@ class SensitivityResult:
                 "note": self.note,
                 "inputs": [r.to_dict() for r in self.inputs],
             },
-            **_provenance(self.quantity_units(), self.source),
+            **provenance(self.quantity_units(), self.source),
         }
 
     def to_json(self, indent: int | None = 2) -> str:
@@ -324,9 +325,3 @@ def sensitivity(
         inputs=rows,
         note=note,
     )
-
-
-def _provenance(quantity_units: dict[str, dict[str, str]], source: str | None) -> dict[str, Any]:
-    from ..results import provenance
-
-    return provenance(quantity_units, source)
