@@ -276,6 +276,34 @@ def _names(path: str, line: str, kind: str | None, loc: Loc) -> bool:
     return name in line or spoken in line or kind in ("missing", "extra") and unknown
 
 
+def _at_field(path: str, target: str) -> bool:
+    """A line at ``path`` is at the field ``target`` or at a part of it."""
+    return path == target or path.startswith((target + ".", target + "["))
+
+
+def _unechoable(kind: str | None, loc: Loc) -> bool:
+    """An unknown name no line may echo in full (over 100 characters, or not valid
+    Unicode): refused at its table, with the name cut or escaped."""
+    name = str(loc[-1])
+    return kind == "extra" and (len(name) > 100 or not name.isprintable() or not name.isascii())
+
+
+def _strictly_at_field(problems: list[str], kind: str | None, loc: Loc) -> bool:
+    """Some line of the refusal starts with the mutated field's path (issue 24: a rule
+    between fields is said at each of them); for a distribution's parameter, the path of
+    the field it is on or of one of its parameters (a distribution is the field's value:
+    "no probability within the field's range" is said at the field). A missing field,
+    whose refusal may be a rule of its table ("give at least one of …"), and an
+    unechoable name are spared."""
+    target = fmt(loc)
+    if kind == "missing" or _unechoable(kind, loc) or not target:
+        return True
+    if str(loc[-1]) in DIST_KEYS:  # a parameter: its distribution is the field's value
+        target = fmt(loc[:-1])
+    starts = (m.group(1) for line in problems if (m := PATH_RE.match(line)) is not None)
+    return any(_at_field(p, target) for p in starts)
+
+
 def check_refusal(problems: list[str], kind: str | None, loc: Loc | None) -> str | None:
     """None when the refusal is well formed, else the failure's key."""
     if not problems:
@@ -297,6 +325,8 @@ def check_refusal(problems: list[str], kind: str | None, loc: Loc | None) -> str
             named = True
     if loc is not None and not named:
         return "refusal_names_another_field"
+    if loc is not None and not _strictly_at_field(problems, kind, loc):
+        return "refusal_not_at_the_field"
     return None
 
 

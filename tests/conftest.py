@@ -10,6 +10,7 @@ import threading
 import time
 import tomllib
 from collections.abc import Iterator
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -127,6 +128,101 @@ def browser() -> Iterator[Any]:
         rate = _cpu_throttle()
         yield _ThrottledBrowser(b, rate) if rate else b
         b.close()
+
+
+class _ReportPlugin:
+    """Keeps each test's call report on the item, for the screenshot on failure."""
+
+    @pytest.hookimpl(wrapper=True, tryfirst=True)
+    def pytest_runtest_makereport(self, item: pytest.Item, call: Any) -> Any:
+        report = yield
+        setattr(item, f"rep_{report.when}", report)
+        return report
+
+
+@pytest.fixture(scope="module")
+def _report_plugin(request: pytest.FixtureRequest) -> Iterator[None]:
+    """:class:`_ReportPlugin` registered while a module's pages are open."""
+    pm = request.config.pluginmanager
+    plugin = _ReportPlugin()
+    pm.register(plugin, "skidpc-browser-reports")
+    yield
+    pm.unregister(plugin)
+
+
+@dataclass(frozen=True)
+class PageSetup:
+    """How the :func:`page` of a browser test module opens, given as the module's
+    ``PAGE_SETUP`` (default: this class's defaults).
+
+    ``csp``: under the page's Content-Security-Policy (else bypassed, for Playwright's
+    ``wait_for_function`` string predicates, which it evaluates with eval, which the policy
+    forbids; ``test_the_page_runs_under_its_csp`` runs the page with its policy);
+    ``sections``: the ids of the panels whose ``data-ready`` the page waits for besides
+    the page's own."""
+
+    csp: bool = False
+    sections: tuple[str, ...] = ()
+
+
+@pytest.fixture
+def page(
+    browser: Any,
+    base_url: str,
+    request: pytest.FixtureRequest,
+    tmp_path: Path,
+    _report_plugin: None,
+) -> Iterator[Any]:
+    """A fresh page (empty localStorage) with the app loaded and ready, as the module's
+    :class:`PageSetup` says. ``page.js_errors`` collects uncaught exceptions;
+    ``page.noise`` collects them, console errors and HTTP error answers (policy
+    violations and failed requests included). A failing test saves a screenshot as
+    ``failure.png`` in its ``tmp_path``."""
+    setup: PageSetup = getattr(request.module, "PAGE_SETUP", PageSetup())
+    context = browser.new_context(
+        accept_downloads=True, viewport={"width": 1280, "height": 900}, bypass_csp=not setup.csp
+    )
+    pg = context.new_page()
+    errors: list[str] = []
+    noise: list[str] = []
+
+    def page_error(exc: Any) -> None:
+        errors.append(str(exc))
+        noise.append(str(exc))
+
+    pg.on("pageerror", page_error)
+    pg.on("console", lambda m: noise.append(m.text) if m.type == "error" else None)
+    pg.on("response", lambda r: noise.append(f"{r.status} {r.url}") if r.status >= 400 else None)
+    pg.goto(base_url + "/")
+    pg.wait_for_selector("body[data-ready='true']", timeout=30_000)
+    for section in setup.sections:
+        pg.wait_for_selector(f"#{section}[data-ready='true']", timeout=30_000)
+    pg.js_errors = errors
+    pg.noise = noise
+    yield pg
+    rep = getattr(request.node, "rep_call", None)
+    if rep is None or rep.failed:
+        try:
+            pg.screenshot(path=str(tmp_path / "failure.png"), full_page=True)
+        except Exception as exc:  # the page may be gone; the failure itself matters more
+            print(f"no screenshot: {exc}")
+    context.close()
+
+
+def wait_valid(page: Any) -> None:
+    """Wait until the page's scenario is valid (its Run button enabled)."""
+    page.wait_for_function("() => !document.getElementById('run').disabled", timeout=15_000)
+
+
+def run(page: Any) -> None:
+    """Run the page's scenario and wait for its results."""
+    wait_valid(page)
+    page.click("#run")
+    page.wait_for_function(
+        "() => !document.getElementById('results').hidden && "
+        "document.getElementById('status').textContent.startsWith('Run complete')",
+        timeout=30_000,
+    )
 
 
 # A slow machine on demand: SKIDPC_TEST_CPU_THROTTLE=N runs every page of the browser tests

@@ -98,4 +98,6 @@ def test_a_file_name_too_long_for_the_system_is_refused_cut() -> None:
     with pytest.raises(skidpc.ScenarioError) as refused:
         skidpc.load("x" * 300 + ".toml")
     assert refused.value.source == "x" * 99 + "…"
-    assert refused.value.problems == ["cannot be looked up (File name too long)"]
+    assert refused.value.problems == [
+        "the name is too long (a folder or file name in it is 305 bytes; each may have at most 255)"
+    ]

@@ -192,11 +192,62 @@ def test_cli_files_in_and_out(tmp_path: Path, fmt_in: str, fmt_out: str) -> None
     )
     assert "row 4: segment[2].cone_index = -1" in done.output
     got = pd.read_csv(output) if fmt_out == "csv" else pd.read_parquet(output)
-    want = run_batch(batch.read_table(path), root=tmp_path)
-    assert list(got.columns) == list(want.columns)
-    for name in ["ok", "error_segment", *SUMMARY_FIELDS]:
+    want = batch.with_units(run_batch(batch.read_table(path), root=tmp_path))
+    assert list(got.columns) == list(want.columns)  # turn_weight_lb, turn_time_min …
+    for name in ["ok", "error_segment", "turn_weight_lb", "turn_time_min", "travel_time_min"]:
         np.testing.assert_allclose(got[name].astype(float), want[name].astype(float), rtol=1e-12)
     assert sorted(p.name for p in tmp_path.iterdir() if p.name.startswith(".")) == []
+
+
+def test_written_tables_name_units_and_split_mixed_systems(tmp_path: Path) -> None:
+    """Issue 22 item 7: a written table's result columns carry their units. A table of a
+    US and an SI trail gets the mass columns twice (each row's value under its own
+    system's name, empty under the other's); minutes are minutes in both systems."""
+    for name in ("cable_skidder.toml", "cable_skidder_si.toml"):
+        (tmp_path / name).write_text((EXAMPLES / name).read_text())
+    path = tmp_path / "mixed.csv"
+    rows = {"scenario": ["cable_skidder.toml", "cable_skidder_si.toml"]}
+    pd.DataFrame({**rows, "operation.turn_weight": [6000, 3000]}).to_csv(path, index=False)
+    output = tmp_path / "out.csv"
+    done = runner.invoke(app, ["batch", str(path), "-o", str(output), "--max-load"])
+    assert done.exit_code == 0, done.output
+    got = pd.read_csv(output)
+    columns = list(got.columns)
+    assert "turn_weight" not in columns and "max_load" not in columns
+    i = columns.index("turn_weight_lb")
+    assert columns[i : i + 3] == ["turn_weight_lb", "turn_weight_kg", "turn_time_min"]
+    assert "max_load_lb" in columns and "max_load_kg" in columns
+    # the inputs as given (each row in its own units); US row: lb, SI row: kg
+    assert got["operation.turn_weight"].tolist() == [6000, 3000]
+    assert got["turn_weight_lb"][0] == 6000 and math.isnan(got["turn_weight_lb"][1])
+    assert math.isnan(got["turn_weight_kg"][0]) and got["turn_weight_kg"][1] == pytest.approx(3000)
+    want = run_batch(batch.read_table(path), root=tmp_path, max_load=True)
+    assert got["max_load_lb"][0] == want["max_load"][0]
+    assert got["max_load_kg"][1] == pytest.approx(want["max_load"][1], rel=1e-12)
+    assert got["turn_time_min"].tolist() == pytest.approx(want["turn_time"].tolist(), rel=1e-12)
+    # names that say their unit already, counts and flags are left as they are
+    for name in ("production_mbf_per_hour", "cost_per_ccf", "rut[1].passes", "ok"):
+        assert name in columns
+
+
+def test_mc_columns_name_the_unit_of_their_field() -> None:
+    frame = pd.DataFrame(
+        {
+            "units": ["si"],
+            "mc.failure_probability": [0.5],
+            "mc.turn_weight.p95": [1.0],
+            "mc.turn_time.mean": [2.0],
+            "mc.cost_per_m3.sd": [3.0],
+        }
+    )
+    got = batch.with_units(frame)
+    assert list(got.columns) == [
+        "units",
+        "mc.failure_probability",
+        "mc.turn_weight_kg.p95",
+        "mc.turn_time_min.mean",
+        "mc.cost_per_m3.sd",
+    ]
 
 
 def test_cli_xlsx_and_exit_0(tmp_path: Path) -> None:
@@ -207,7 +258,7 @@ def test_cli_xlsx_and_exit_0(tmp_path: Path) -> None:
     done = runner.invoke(app, ["batch", str(path), "--scenario", base, "-o", str(output)])
     assert done.exit_code == 0, done.output
     got = pd.read_excel(output, sheet_name="batch")
-    assert list(got["turn_weight"]) == [6000, 8000]
+    assert list(got["turn_weight_lb"]) == [6000, 8000]
 
 
 @pytest.mark.parametrize(

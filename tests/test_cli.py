@@ -282,7 +282,9 @@ def test_min_speed_not_below_max(tmp_path: Path, cable_raw: dict[str, Any]) -> N
 def test_rim_not_inside_tire(tmp_path: Path, cable_raw: dict[str, Any]) -> None:
     cable_raw["vehicle"]["tires"]["rim_diameter"] = 64
     assert_refused(
-        invoke("run", str(write(tmp_path, cable_raw))), "vehicle.tires", "rim_diameter (64)"
+        invoke("run", str(write(tmp_path, cable_raw))),
+        "vehicle.tires.rim_diameter = 64: must be smaller than the tire diameter (64)",
+        "vehicle.tires.diameter = 64: must be larger than the rim diameter (64)",  # at each
     )
 
 

@@ -159,6 +159,38 @@ UNIT = str(EXAMPLES / "sale_unit" / "north_unit.toml")
 
 
 @pytest.mark.parametrize(
+    ("args", "units"),
+    [
+        (COMPARE, {"settings": {"operating_cost": "$/hr", "turn_weight": "lb"}}),
+        (
+            ["unit", UNIT],  # the north unit counts MBF (its volume_unit)
+            {
+                "unit": {"total_volume": "MBF", "total_hours": "hr", "cost_per_unit": "$/MBF"},
+                "trails": {"volume": "MBF", "production_per_hour": "MBF/hr", "cost": "$"},
+            },
+        ),
+    ],
+    ids=["compare", "unit"],
+)
+def test_the_comparison_and_sale_unit_json_carry_the_version_the_file_and_the_units(
+    args: list[str], units: dict[str, dict[str, str]]
+) -> None:
+    from skidpc import __version__
+
+    r = runner.invoke(app, [*args, "--format", "json"])
+    assert r.exit_code == 0, r.output
+    data = json.loads(r.stdout)
+    assert list(data)[-3:] == ["skidpc_version", "source", "quantity_units"]
+    assert data["skidpc_version"] == __version__ and data["source"] == args[1]
+    for table, fields in units.items():
+        for name, unit in fields.items():
+            assert data["quantity_units"][table][name] == unit
+    # each run inside carries its own units (the trail's scenario is in US units)
+    runs = data["results"] if args[0] == "compare" else [t["result"] for t in data["trails"]]
+    assert all(run["quantity_units"]["summary"]["turn_weight"] == "lb" for run in runs)
+
+
+@pytest.mark.parametrize(
     ("args", "first"),
     [
         (["maxload", CABLE], "segment,turn_weight_lb,binding"),

@@ -111,6 +111,13 @@ def test_harness_sees_a_bad_refusal() -> None:
         "refusal_names_another_field"
     )
     assert fuzz.check_refusal([line], "zero", ("operation", "turn_weight")) is None
+    # a rule between two fields names the changed one but is said at the other: a failure;
+    # said at each field, it passes
+    low = "vehicle.min_speed: min_speed (3) must be below vehicle.max_speed (1)"
+    high = "vehicle.max_speed: max_speed (1) must be above vehicle.min_speed (3)"
+    at = ("vehicle", "max_speed")
+    assert fuzz.check_refusal([low], "scaled", at) == "refusal_not_at_the_field"
+    assert fuzz.check_refusal([low, high], "scaled", at) is None
 
 
 def test_harness_prints_the_table_and_sees_a_title_lost() -> None:

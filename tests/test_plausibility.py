@@ -239,8 +239,9 @@ def test_segment_columns_of_mixed_data_are_read_as_numbers_only() -> None:
 def test_a_refused_file_in_the_other_units_gets_the_verdict_too() -> None:
     """The SI example read as US units (its ``units`` line changed, or deleted) trips the
     arch rule: a 12.192 "ft" log is too short for a 152.4 "in" hitch. The refusal keeps
-    its one problem and adds the units verdict as a note, naming the fields plausible only
-    in SI units (152.4 cm hitch, inside 25-380, but not inside 10-150 in)."""
+    its problem (said at both fields of the rule, the log length and the hitch height) and
+    adds the units verdict as a note, naming the fields plausible only in SI units (152.4
+    cm hitch, inside 25-380, but not inside 10-150 in)."""
     text = (EXAMPLES / "cable_skidder_si.toml").read_text()
     as_us = tomllib.loads(text.replace('units = "si"', 'units = "us"'))
     without = tomllib.loads(text.replace('units = "si"', ""))
@@ -251,13 +252,14 @@ def test_a_refused_file_in_the_other_units_gets_the_verdict_too() -> None:
         with pytest.raises(skidpc.ScenarioError) as refused:
             skidpc.load(raw)
         exc = refused.value
-        assert exc.count == 1
+        assert exc.count == 2
         assert exc.problems[0].startswith("operation.log_length (12.192) is too short")
+        assert exc.problems[1].startswith("vehicle.hitch_height (152.4) is too high")
         (note,) = exc.notes
-        assert exc.problems == [exc.problems[0], note]
+        assert exc.problems == [*exc.problems[:2], note]
         assert note.startswith(f"note: this file's numbers look like SI units {said}: ")
         assert "vehicle.hitch_height" in note and 'set units = "si"' in note
-        assert exc.report().splitlines()[0].endswith("(1 problem)")
+        assert exc.report().splitlines()[0].endswith("(2 problems)")  # the note not counted
 
 
 def test_a_refusal_in_its_own_units_has_no_note_and_odd_data_is_passed_over() -> None:

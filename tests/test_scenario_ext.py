@@ -307,37 +307,55 @@ def _rigid(**operation: Any) -> dict[str, Any]:
 
 
 def test_rigid_log_hanging_free_is_refused() -> None:
-    (problem,) = _problems(_rigid(log_length=5.0))
+    problem, at_hitch = _problems(_rigid(log_length=5.0))  # the rule at each of its fields
     assert problem.startswith("operation.log_length = 5.0: with the rigid log model")
     assert 'the log would hang free: use suspension = "full"' in problem
-    (problem,) = _problems(_rigid(hold_distance=35.0, log_cg_distance=36.0))
-    assert "hang free" in problem
+    assert at_hitch == "vehicle.hitch_height = 60.0" + problem.removeprefix(
+        "operation.log_length = 5.0"
+    )
+    lines = _problems(_rigid(hold_distance=35.0, log_cg_distance=36.0))
+    assert [line.split(" = ")[0] for line in lines] == [
+        "operation.log_length",
+        "operation.hold_distance",
+        "vehicle.hitch_height",
+    ]
+    assert all("hang free" in line for line in lines)
     assert validate_scenario(_rigid(hold_distance=34.9, log_cg_distance=36.0))
 
 
 def test_rigid_log_tipping_is_refused() -> None:
-    (problem,) = _problems(_rigid(hold_distance=16.0))  # c = 0.4 * 40 = 16 = g
+    problem, other = _problems(_rigid(hold_distance=16.0))  # c = 0.4 * 40 = 16 = g
     assert problem.startswith("operation.hold_distance = 16.0")
     assert "the log would tip about the hold point" in problem
     assert "default 0.4·l3·T8" in problem
+    # the default centre of gravity comes from the log length: the rule is said there too
+    assert other.startswith("operation.log_length = 40.0: with the rigid log model the hold")
+    assert "tip about the hold point" in other
     assert validate_scenario(_rigid(hold_distance=23.9, butt_first=False))  # c = 24
-    (problem,) = _problems(_rigid(hold_distance=24.0, butt_first=False))
+    problem, _ = _problems(_rigid(hold_distance=24.0, butt_first=False))
     assert "tip about the hold point" in problem
-    (problem,) = _problems(_rigid(hold_distance=5.0, log_cg_distance=5.0))
+    problem, other = _problems(_rigid(hold_distance=5.0, log_cg_distance=5.0))
     assert "tip about the hold point" in problem
+    assert other.startswith("operation.log_cg_distance = 5.0:") and "tip about" in other
 
 
 def test_rigid_log_cg_beyond_the_log_is_refused() -> None:
-    (problem,) = _problems(_rigid(log_cg_distance=40.0))
+    problem, other = _problems(_rigid(log_cg_distance=40.0))
     assert problem.startswith("operation.log_cg_distance = 40.0: must be less than log_length")
+    assert other == (
+        "operation.log_length = 40.0: must be more than log_cg_distance (40.0) with the rigid "
+        "log model"
+    )
     assert validate_scenario(_rigid(log_cg_distance=39.9))
 
 
 def test_rigid_log_replaces_the_arch_rule() -> None:
     raw = _raw("cable_skidder.toml")
     raw["operation"]["log_length"] = 6.0  # arch: |H| = 4 ft > x = 3.8 ft
-    (problem,) = _problems(raw)
+    problem, other = _problems(raw)
     assert "arch log model" in problem
+    # H = 60 in / 12 - 1 = 4 ft > 0: the hitch is too high for the log, said at the hitch
+    assert other.startswith("vehicle.hitch_height (60) is too high for the log length")
     raw["model"] = {"log": "rigid"}
     sc = validate_scenario(raw)
     assert sc.uses_rigid_log_model and not sc.uses_arch_model
@@ -352,7 +370,7 @@ def test_rigid_log_in_si_is_checked_in_feet() -> None:
     raw = _raw("cable_skidder_si.toml")  # hitch 152.4 cm = 5 ft, log 12.192 m = 40 ft
     raw["model"] = {"log": "rigid"}
     raw["operation"]["hold_distance"] = 4.8768  # 16 ft = the default c
-    (problem,) = _problems(raw)
+    problem, _ = _problems(raw)
     assert problem.startswith("operation.hold_distance = 4.8768") and "4.877 m" in problem
     raw["operation"]["hold_distance"] = 4.87
     assert validate_scenario(raw).to_us().operation.hold_distance == pytest.approx(4.87 / 0.3048)

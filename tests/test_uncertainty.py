@@ -107,6 +107,9 @@ def test_run_and_validate_use_the_central_values_and_say_so(
          "segment[2].cone_index.sd = -30: the standard deviation must be greater than 0"),
         (("operation", None, "turn_weight"), {"dist": "uniform", "low": 9000, "high": 6000},
          "operation.turn_weight.low = 9000: must be below high (6000)"),
+        # a rule between two parameters is said at each (issue 24): at high too
+        (("operation", None, "turn_weight"), {"dist": "uniform", "low": 9000, "high": 6000},
+         "operation.turn_weight.high = 6000: must be above low (9000)"),
         (("operation", None, "turn_weight"), {"dist": "weibull", "mean": 1},
          "operation.turn_weight.dist = 'weibull': unknown distribution (allowed: normal, "
          "lognormal, uniform, triangular)"),
@@ -115,6 +118,9 @@ def test_run_and_validate_use_the_central_values_and_say_so(
         (("operation", None, "turn_weight"),
          {"dist": "triangular", "low": 6000, "mode": 12000, "high": 11000},
          "operation.turn_weight.mode = 12000: must lie within [low, high] = [6000, 11000]"),
+        (("operation", None, "turn_weight"),
+         {"dist": "triangular", "low": 6000, "mode": 12000, "high": 11000},
+         "operation.turn_weight.high = 11000: must be at least the mode (12000)"),
         (("vehicle", None, "weight"), {"dist": "normal", "mean": 22000, "sd": 1, "median": 3},
          "vehicle.weight.median: unknown parameter of a normal distribution"),
         (("operation", None, "butt_first"), {"dist": "uniform", "low": 0, "high": 1},

@@ -21,7 +21,7 @@ import httpx
 import openpyxl
 import pytest
 
-from .conftest import CASES
+from .conftest import CASES, run, wait_valid
 
 EXAMPLE: dict[str, Any] = json.loads(
     (resources.files("skidpc.web") / "static" / "example.json").read_text(encoding="utf-8")
@@ -84,50 +84,6 @@ def api(base_url: str) -> Iterator[httpx.Client]:
         yield client
 
 
-class _ReportPlugin:
-    """Keeps each test's call report on the item, for the screenshot on failure."""
-
-    @pytest.hookimpl(wrapper=True, tryfirst=True)
-    def pytest_runtest_makereport(self, item: pytest.Item, call: Any) -> Any:
-        report = yield
-        setattr(item, f"rep_{report.when}", report)
-        return report
-
-
-@pytest.fixture(scope="module", autouse=True)
-def _report_plugin(request: pytest.FixtureRequest) -> Iterator[None]:
-    pm = request.config.pluginmanager
-    plugin = _ReportPlugin()
-    pm.register(plugin, "skidpc-browser-reports")
-    yield
-    pm.unregister(plugin)
-
-
-@pytest.fixture
-def page(browser: Any, base_url: str, request: pytest.FixtureRequest, tmp_path: Path) -> Any:
-    """A fresh page (empty localStorage) with the app loaded and ready."""
-    # bypass_csp: Playwright evaluates wait_for_function's string predicates with eval,
-    # which the page's Content-Security-Policy forbids (test_the_page_runs_under_its_csp
-    # runs the page with its policy)
-    context = browser.new_context(
-        accept_downloads=True, viewport={"width": 1280, "height": 900}, bypass_csp=True
-    )
-    pg = context.new_page()
-    errors: list[str] = []
-    pg.on("pageerror", lambda exc: errors.append(str(exc)))
-    pg.goto(base_url + "/")
-    pg.wait_for_selector("body[data-ready='true']", timeout=30_000)
-    pg.js_errors = errors
-    yield pg
-    rep = getattr(request.node, "rep_call", None)
-    if rep is None or rep.failed:
-        try:
-            pg.screenshot(path=str(tmp_path / "failure.png"), full_page=True)
-        except Exception as exc:  # the page may be gone; the failure itself matters more
-            print(f"no screenshot: {exc}")
-    context.close()
-
-
 # ---------------------------------------------------------------------------- helpers
 def field(page: Any, path: str) -> Any:
     return page.locator(f'[id="f-{path}"]')
@@ -135,10 +91,6 @@ def field(page: Any, path: str) -> Any:
 
 def set_value(page: Any, path: str, value: Any) -> None:
     field(page, path).fill(str(value))
-
-
-def wait_valid(page: Any) -> None:
-    page.wait_for_function("() => !document.getElementById('run').disabled", timeout=15_000)
 
 
 # The page's next answer from ``path``, held back: the server has answered, the page gets the
@@ -174,16 +126,6 @@ HOLD_NEXT_ANSWER = """path => {
 
 def hold_next_answer(page: Any, path: str) -> None:
     page.evaluate(HOLD_NEXT_ANSWER, path)
-
-
-def run(page: Any) -> None:
-    wait_valid(page)
-    page.click("#run")
-    page.wait_for_function(
-        "() => !document.getElementById('results').hidden && "
-        "document.getElementById('status').textContent.startsWith('Run complete')",
-        timeout=30_000,
-    )
 
 
 def full_value(page: Any, path: str) -> float:

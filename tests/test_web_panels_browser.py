@@ -1,13 +1,13 @@
 """Browser tests of the page's uncertainty and terrain panels: Playwright driving Debian's
-chromium headless against the app under uvicorn on 127.0.0.1 (the server and browser
-fixtures of ``tests/conftest.py``, shared with ``tests/test_web_browser.py``). The console stays free of
-errors; the figures shown are the library's for the same inputs and seed."""
+chromium headless against the app under uvicorn on 127.0.0.1 (the server, browser and page
+fixtures of ``tests/conftest.py``, shared with ``tests/test_web_browser.py``; the page under
+the app's Content-Security-Policy, both panels ready). The console stays free of errors
+(``page.noise``); the figures shown are the library's for the same inputs and seed."""
 
 from __future__ import annotations
 
 import copy
 import json
-from collections.abc import Iterator
 from importlib import resources
 from pathlib import Path
 from typing import Any
@@ -17,32 +17,13 @@ import pytest
 import skidpc
 from skidpc.terrain import profile_from_upload
 
+from .conftest import PageSetup
 from .test_terrain import write_gpx
 
 EXAMPLE: dict[str, Any] = json.loads(
     (resources.files("skidpc.web") / "static" / "example.json").read_text(encoding="utf-8")
 )
-
-
-@pytest.fixture
-def page(browser: Any, base_url: str, tmp_path: Path) -> Iterator[Any]:
-    """A fresh page under the app's Content-Security-Policy, ready; ``page.noise`` collects
-    console errors, uncaught exceptions and policy violations."""
-    context = browser.new_context(viewport={"width": 1280, "height": 900})
-    pg = context.new_page()
-    noise: list[str] = []
-    pg.on("console", lambda m: noise.append(m.text) if m.type == "error" else None)
-    pg.on("pageerror", lambda exc: noise.append(str(exc)))
-    pg.goto(base_url + "/")
-    pg.wait_for_selector("body[data-ready='true']", timeout=30_000)
-    pg.wait_for_selector("#uncertainty-section[data-ready='true']", timeout=30_000)
-    pg.wait_for_selector("#terrain-section[data-ready='true']", timeout=30_000)
-    pg.noise = noise
-    yield pg
-    try:
-        pg.screenshot(path=str(tmp_path / "last.png"), full_page=True)
-    finally:
-        context.close()
+PAGE_SETUP = PageSetup(csp=True, sections=("uncertainty-section", "terrain-section"))
 
 
 def cone_index_distribution(page: Any) -> None:

@@ -1,14 +1,15 @@
 """Browser tests of the page's plan panel (issue 23, item 6): Playwright driving Debian's
 chromium headless against the app under uvicorn on 127.0.0.1 (the fixtures of
-``tests/conftest.py``), with the example DEM ``examples/plan/dem.tif``. The figures drawn
-are :func:`skidpc.plan.plan`'s for the same inputs; a bad input is a message in the
-panel, never a failed request or a console error."""
+``tests/conftest.py``; the page under the app's Content-Security-Policy, its plan panel
+ready, ``page.noise`` its console errors and failed requests), with the example DEM
+``examples/plan/dem.tif``. The figures drawn are :func:`skidpc.plan.plan`'s for the same
+inputs; a bad input is a message in the panel, never a failed request or a console
+error."""
 
 from __future__ import annotations
 
 import copy
 import json
-from collections.abc import Iterator
 from importlib import resources
 from pathlib import Path
 from typing import Any
@@ -19,7 +20,7 @@ import pytest
 import skidpc
 from skidpc.plan import plan
 
-from .conftest import EXAMPLES
+from .conftest import EXAMPLES, PageSetup
 
 EXAMPLE: dict[str, Any] = json.loads(
     (resources.files("skidpc.web") / "static" / "example.json").read_text(encoding="utf-8")
@@ -27,27 +28,7 @@ EXAMPLE: dict[str, Any] = json.loads(
 DEM = EXAMPLES / "plan" / "dem.tif"
 UNIT = EXAMPLES / "plan" / "unit.geojson"
 LANDING = (500500.0, 4500035.0)
-
-
-@pytest.fixture
-def page(browser: Any, base_url: str, tmp_path: Path) -> Iterator[Any]:
-    """A fresh page under the app's Content-Security-Policy, ready; ``page.noise`` collects
-    console errors (failed requests included), uncaught exceptions and policy violations."""
-    context = browser.new_context(viewport={"width": 1280, "height": 900})
-    pg = context.new_page()
-    noise: list[str] = []
-    pg.on("console", lambda m: noise.append(m.text) if m.type == "error" else None)
-    pg.on("pageerror", lambda exc: noise.append(str(exc)))
-    pg.on("response", lambda r: noise.append(f"{r.status} {r.url}") if r.status >= 400 else None)
-    pg.goto(base_url + "/")
-    pg.wait_for_selector("body[data-ready='true']", timeout=30_000)
-    pg.wait_for_selector("#plan-section[data-ready='true']", timeout=30_000)
-    pg.noise = noise
-    yield pg
-    try:
-        pg.screenshot(path=str(tmp_path / "last.png"), full_page=True)
-    finally:
-        context.close()
+PAGE_SETUP = PageSetup(csp=True, sections=("plan-section",))
 
 
 def read_dem(page: Any, path: Path = DEM) -> None:

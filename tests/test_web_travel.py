@@ -3,13 +3,11 @@
 prints under its results grid (:func:`skidpc.travel.travel_line`, in the units the page
 shows, and :data:`skidpc.travel.SIGN_CONVENTION`); a profile that looks listed from the
 landing is a warning among the result's diagnostics, as in the CLI. The browser tests drive
-Debian's chromium headless against the app under uvicorn (the server and browser fixtures of
-``tests/conftest.py``; the page fixture as ``tests/test_web_browser.py``'s)."""
+Debian's chromium headless against the app under uvicorn (the server, browser and page
+fixtures of ``tests/conftest.py``, shared with ``tests/test_web_browser.py``)."""
 
 from __future__ import annotations
 
-from collections.abc import Iterator
-from pathlib import Path
 from typing import Any
 
 import pytest
@@ -20,7 +18,7 @@ from skidpc.cli import app as cli
 from skidpc.travel import SIGN_CONVENTION
 from skidpc.web.app import create_app
 
-from .conftest import EXAMPLES, load_toml
+from .conftest import EXAMPLES, load_toml, run
 
 CABLE = EXAMPLES / "cable_skidder.toml"
 # examples/cable_skidder.toml, from the loading point to the landing:
@@ -84,38 +82,6 @@ def test_a_reversed_profile_is_warned_beside_its_travel_line(client: TestClient)
 
 
 # ---------------------------------------------------------------------------- the page
-@pytest.fixture
-def page(browser: Any, base_url: str, tmp_path: Path) -> Iterator[Any]:
-    """A fresh page (empty localStorage) with the app loaded and ready; ``page.js_errors``
-    collects uncaught exceptions. A screenshot ``last.png`` in ``tmp_path``."""
-    # bypass_csp: wait_for_function's string predicates are evaluated with eval, which the
-    # page's Content-Security-Policy forbids (as tests/test_web_browser.py's page fixture)
-    context = browser.new_context(
-        accept_downloads=True, viewport={"width": 1280, "height": 900}, bypass_csp=True
-    )
-    pg = context.new_page()
-    errors: list[str] = []
-    pg.on("pageerror", lambda exc: errors.append(str(exc)))
-    pg.goto(base_url + "/")
-    pg.wait_for_selector("body[data-ready='true']", timeout=30_000)
-    pg.js_errors = errors
-    yield pg
-    try:
-        pg.screenshot(path=str(tmp_path / "last.png"), full_page=True)
-    finally:
-        context.close()
-
-
-def run(page: Any) -> None:
-    page.wait_for_function("() => !document.getElementById('run').disabled", timeout=15_000)
-    page.click("#run")
-    page.wait_for_function(
-        "() => !document.getElementById('results').hidden && "
-        "document.getElementById('status').textContent.startsWith('Run complete')",
-        timeout=30_000,
-    )
-
-
 def test_the_page_shows_the_travel_line_under_the_grid(page: Any) -> None:
     # the page's example is examples/cable_skidder.toml's scenario
     run(page)

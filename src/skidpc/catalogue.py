@@ -133,7 +133,7 @@ def _parse(path: Path, origin: str) -> Machine:
         lines = []
         for err in exc.errors():
             located = {**err, "loc": ("vehicle", *err["loc"])}
-            lines.append(describe_error(located, raw))
+            lines += describe_error(located, raw).split("\n")  # a rule: a line per field
         raise ScenarioError(str(path), lines) from None
     operation, bad_operation = _operation(meta)
     sources, bad_sources = _notes(meta, "sources", vehicle, operation)

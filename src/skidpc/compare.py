@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 from typing import Any, Literal
 
 from .analysis import rut_curves
+from .json_text import provenance
 from .models.rut import MAX_ROUND_TRIPS
 from .scenario import Scenario, apply_preset, validate_scenario
 from .trail import Trail
@@ -80,6 +81,8 @@ class Comparison:
     trails: list[Trail]
     rows: list[ComparisonRow]
     settings: list[MachineSettings] = field(default_factory=list)
+    #: The trail's scenario file, when known (the ``source`` key of the JSON).
+    source: str | None = None
 
     @property
     def winner(self) -> str:
@@ -110,6 +113,23 @@ class Comparison:
                 for r in self.rows
             ],
             "results": [t.result.to_dict() for t in self.trails],
+            **provenance(self.quantity_units(), self.source),
+        }
+
+    def quantity_units(self) -> dict[str, dict[str, str]]:
+        """The units of the JSON's ``settings`` (each machine's cost and turn weight, in
+        the scenario's units); each of ``rows`` carries its own ``unit`` and each of
+        ``results`` its own ``quantity_units``."""
+        from .units import label
+
+        system: Literal["us", "si"] = (
+            "si" if self.trails and self.trails[0].scenario.units == "si" else "us"
+        )
+        return {
+            "settings": {
+                "operating_cost": label("cost", system),
+                "turn_weight": label("weight", system),
+            }
         }
 
 

@@ -19,6 +19,7 @@ from typing import Any, Literal
 from pydantic import Field, ValidationError, model_validator
 
 from .analysis import rut_curves
+from .json_text import provenance
 from .scenario import (
     ScenarioError,
     StrictModel,
@@ -28,7 +29,7 @@ from .scenario import (
     validate_scenario,
 )
 from .trail import Trail
-from .units import M3_PER_CCF
+from .units import M3_PER_CCF, VOLUME_LABELS
 
 
 class UnitTrail(StrictModel):
@@ -79,6 +80,8 @@ class SaleUnitResult:
     title: str
     volume_unit: str
     trails: list[UnitTrailResult]
+    #: The sale unit's file, when known (the ``source`` key of the JSON).
+    source: str | None = None
 
     @property
     def ok(self) -> bool:
@@ -131,6 +134,22 @@ class SaleUnitResult:
                 }
                 for t in self.trails
             ],
+            **provenance(self.quantity_units(), self.source),
+        }
+
+    def quantity_units(self) -> dict[str, dict[str, str]]:
+        """The units of the JSON's unit-wide figures (``unit``) and of each trail's
+        (``trails``; its ``result`` carries its own ``quantity_units``)."""
+        v = VOLUME_LABELS.get(self.volume_unit, self.volume_unit)
+        per_hour = f"{v}/hr"
+        return {
+            "unit": {
+                "total_volume": v,
+                "total_hours": "hr",
+                "production_per_hour": per_hour,
+                "cost_per_unit": f"$/{v}",
+            },
+            "trails": {"volume": v, "production_per_hour": per_hour, "hours": "hr", "cost": "$"},
         }
 
 
@@ -150,7 +169,9 @@ def load_unit(path: Path, presets: Any = None) -> tuple[SaleUnitFile, list[tuple
     try:
         unit = SaleUnitFile.model_validate(raw)
     except ValidationError as exc:
-        problems = [describe_error(e, raw, SaleUnitFile) for e in exc.errors()]
+        problems = [
+            line for e in exc.errors() for line in describe_error(e, raw, SaleUnitFile).split("\n")
+        ]
         raise ScenarioError(str(path), problems, what="sale unit") from None
     scenarios = []
     problems = []

@@ -23,9 +23,7 @@ Modules: :mod:`.cells` (reading cells), :mod:`.files` (tables on disk), :mod:`.m
 
 from __future__ import annotations
 
-import errno
 import math
-import os
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -35,12 +33,20 @@ import numpy as np
 import numpy.typing as npt
 
 from ..api import MAX_SWEEP_EVALUATIONS, SUMMARY_FIELDS, PresetResolver, sweep
+from ..file_names import name_problem
 from ..scenario import Scenario, ScenarioError, read_raw
 from ..scenario.distributions import Distributions
 from ..scenario.paths import parse_path
 from ..uncertainty import UncertainScenario, load_uncertain
 from .cells import Cells, column_values, covers, is_missing, name_of
-from .files import OUTPUT_SUFFIXES, TABLE_SUFFIXES, TableError, read_table, write_table
+from .files import (
+    OUTPUT_SUFFIXES,
+    TABLE_SUFFIXES,
+    TableError,
+    read_table,
+    with_units,
+    write_table,
+)
 from .merge import merge
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -58,6 +64,7 @@ __all__ = [
     "TableError",
     "read_table",
     "run_batch",
+    "with_units",
     "write_table",
 ]
 
@@ -210,24 +217,16 @@ SHOWN_NAME = 100
 
 def _read_file(path: Path, name: str) -> Any:
     """``read_raw`` of a scenario file; a name that cannot be looked up (a part of it
-    over 255 bytes, a NUL byte) is refused as a :class:`ScenarioError` of the
-    ``scenario`` cell, a line with at most :data:`SHOWN_NAME` characters of the name."""
-    try:
-        os.stat(path)  # looked up first: read_raw would word it without the cell's name
-        return read_raw(path)
-    except (FileNotFoundError, NotADirectoryError):
-        return read_raw(path)  # "file not found", in read_raw's words
-    except (OSError, ValueError) as exc:
-        if isinstance(exc, OSError) and exc.errno == errno.ENAMETOOLONG:
-            why = "the name is too long (a part of it over 255 bytes)"
-        elif isinstance(exc, OSError):
-            why = f"cannot be read ({exc.strerror or exc})"
-        else:
-            why = f"is not a usable file name ({exc})"
-        shown = repr(name[:SHOWN_NAME])
-        if len(name) > SHOWN_NAME:
-            shown += f"… ({len(name)} characters)"
-        raise ScenarioError(SCENARIO, [f"{SCENARIO} = {shown}: {why}"]) from None
+    over 255 bytes, a NUL byte; :func:`skidpc.file_names.lookup_problem`) is refused as a
+    :class:`ScenarioError` of the ``scenario`` cell, a line with at most
+    :data:`SHOWN_NAME` characters of the name."""
+    problem = name_problem(path)  # looked up first: read_raw would word it without the cell
+    if problem is None:
+        return read_raw(path)  # "file not found", in read_raw's words, when it is not there
+    shown = repr(name[:SHOWN_NAME])
+    if len(name) > SHOWN_NAME:
+        shown += f"… ({len(name)} characters)"
+    raise ScenarioError(SCENARIO, [f"{SCENARIO} = {shown}: {problem}"])
 
 
 def _names(table: pd.DataFrame, column: str) -> list[str | None]:

@@ -11,6 +11,8 @@ from ..extras import require
 if TYPE_CHECKING:  # pragma: no cover
     import pandas as pd
 
+    from ..units import UnitSystem
+
 TABLE_SUFFIXES = (".csv", ".parquet", ".pq")
 OUTPUT_SUFFIXES = (".csv", ".parquet", ".xlsx")
 
@@ -58,9 +60,55 @@ def _csv_dialect(path: Path) -> dict[str, str]:
     return {"sep": ";", "decimal": ","} if semicolons(header) else {}
 
 
+def with_units(frame: pd.DataFrame) -> pd.DataFrame:
+    """``frame`` (of :func:`skidpc.batch.run_batch`) with the unit in the name of every
+    result column whose name does not already say it: ``turn_weight_lb``,
+    ``turn_time_min``, ``max_load_kg``, ``mc.travel_time_min.p95``. A column whose unit
+    depends on the row's unit system, in a table of both systems, becomes two: the US
+    rows' values under the US name (``turn_weight_lb``), the SI rows' under the SI name
+    (``turn_weight_kg``), empty in the other system's rows. The input columns (field paths,
+    in each row's own units, as the table gave them) keep their names."""
+    systems: list[UnitSystem] = [s for s in ("us", "si") if (frame["units"] == s).any()]
+    columns: dict[str, pd.Series] = {}
+    for name in frame.columns:
+        units = {s: u for s in systems if (u := _result_unit(name, s)) is not None}
+        if not units:
+            columns[name] = frame[name]
+        elif len(set(units.values())) == 1:
+            columns[_named(name, next(iter(units.values())))] = frame[name]
+        else:
+            for system, unit in units.items():
+                columns[_named(name, unit)] = frame[name].where(frame["units"] == system)
+    import pandas as pd
+
+    return pd.DataFrame(columns)
+
+
+def _result_unit(name: str, system: UnitSystem) -> str | None:
+    """The unit of result column ``name`` in ``system`` when its name does not say it
+    (None for an input column, a count, a flag, or a name such as ``cost_per_mbf``)."""
+    from ..results import Summary
+    from ..units import unit_of
+
+    field = name.split(".")[1] if name.startswith("mc.") and name.count(".") == 2 else name
+    field = "turn_weight" if field == "max_load" else field
+    if "_per_" in field or field not in Summary.model_fields:
+        return None
+    return unit_of(Summary, field, system)
+
+
+def _named(name: str, unit: str) -> str:
+    if name.startswith("mc.") and name.count(".") == 2:
+        _, field, stat = name.split(".")
+        return f"mc.{field}_{unit}.{stat}"
+    return f"{name}_{unit}"
+
+
 def write_table(frame: pd.DataFrame, path: Path) -> None:
-    """Write ``frame`` as CSV, Parquet or xlsx (by the suffix) to ``path`` as it is; the
-    command line writes to a temporary name and renames (see :mod:`skidpc.cli.batch`)."""
+    """Write ``frame`` (of :func:`skidpc.batch.run_batch`) as CSV, Parquet or xlsx (by the
+    suffix) to ``path``, with the units in the result columns' names (:func:`with_units`);
+    the command line writes to a temporary name and renames (see :mod:`skidpc.cli.batch`)."""
+    frame = with_units(frame)
     suffix = path.suffix.lower()
     if suffix == ".csv":
         frame.to_csv(path, index=False)

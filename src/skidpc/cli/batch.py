@@ -243,7 +243,9 @@ def batch_command(
     except (TableError, ScenarioError) as exc:
         raise fail_invalid("\n".join(f"{table}: {p}" for p in exc.problems)) from None
     if output is None:
-        results.to_csv(sys.stdout, index=False)
+        from ..batch import with_units
+
+        with_units(results).to_csv(sys.stdout, index=False)
     else:
         write_atomic(results, output)
     raise typer.Exit(summarize(results, output))

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from dataclasses import replace
 from pathlib import Path
 from typing import Annotated, Any
 
@@ -126,7 +127,7 @@ def compare_command(
             problems.append(exc.report())
     if problems:
         raise fail_invalid("\n".join(problems))
-    comparison = compare(scenarios, units, origins)
+    comparison = replace(compare(scenarios, units, origins), source=str(path))
     if fmt == "json":
         emit(json.dumps(comparison.to_dict(), indent=2, allow_nan=False) + "\n", output)
     elif fmt == "csv":
@@ -175,7 +176,7 @@ def unit_command(
     read = [file.parent / t.scenario for t in unit_file.trail if t.scenario is not None]
     words = "a trail scenario of the sale unit"
     check_files([], [("-o", output)], others=[(f, words) for f in read], catalog=catalog)
-    unit = analyse_unit(unit_file, scenarios)
+    unit = replace(analyse_unit(unit_file, scenarios), source=str(file))
     trails = [t.trail for t in unit.trails]
     if fmt == "json":
         emit(json.dumps(unit.to_dict(), indent=2, allow_nan=False) + "\n", output)

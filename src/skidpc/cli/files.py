@@ -11,11 +11,11 @@ the tire tables of ``$SKIDPC_TIRES``; no command writes over them.
 
 from __future__ import annotations
 
-import errno
 import os
 from collections.abc import Iterable
 from pathlib import Path
 
+from ..file_names import name_problem
 from .common import CATALOG_ENV_VAR, TIRES_ENV_VAR, fail_invalid, given_catalog
 
 #: Bytes read to tell a binary file from text.
@@ -34,21 +34,9 @@ def shown(path: Path | str) -> str:
 
 def lookup_problem(path: Path) -> str | None:
     """Why the name ``path`` cannot be looked up at all, in words (a part of it over the
-    file system's 255 bytes, a loop of symbolic links); None when it can be, existing or
-    not."""
-    try:
-        os.stat(path)
-    except (FileNotFoundError, NotADirectoryError):
-        return None
-    except OSError as exc:
-        if exc.errno == errno.ENAMETOOLONG:
-            return "the name is too long (a folder or file name is over 255 bytes)"
-        if exc.errno == errno.ELOOP:
-            return "is a loop of symbolic links"
-        return f"cannot be looked up ({exc.strerror or exc})"
-    except ValueError as exc:  # a NUL byte in the name
-        return f"is not a usable file name ({exc})"
-    return None
+    file system's 255 bytes, a loop of symbolic links; :func:`skidpc.file_names.lookup_problem`);
+    None when it can be, existing or not."""
+    return name_problem(path)
 
 
 def input_problem(path: Path) -> str | None:

@@ -23,7 +23,8 @@ if TYPE_CHECKING:
 
 
 def first_problem(sc: Scenario) -> str | None:
-    """The first cross-field rule ``sc`` breaks, as a line for the user; None if none."""
+    """The first cross-field rule ``sc`` breaks, as lines for the user (one at each field
+    the rule ties that a user would change, separated by newlines); None if none."""
     checks = (_speeds, _log_length, _arch, _rigid_log, _tracked_rut, _family, _max_load)
     extras = (_surfaces, _tire_table, _rut_model)
     for check in (*checks, _volume_units, _required_trips, *extras):
@@ -38,9 +39,12 @@ def _speeds(sc: Scenario) -> str | None:
     if rules.speeds_ordered(v.min_speed or 0.0, v.max_speed or 0.0, sc.units):
         return None
     low, high = rules.speed_limits(v.min_speed or 0.0, v.max_speed or 0.0, sc.units)
+    defaults = "after the defaults (absent or 0 means the default)"
     return (
         f"vehicle.min_speed: min_speed ({float(low):g}) must be below vehicle.max_speed "
-        f"({float(high):g}) after the defaults (absent or 0 means the default)"
+        f"({float(high):g}) {defaults}\n"
+        f"vehicle.max_speed: max_speed ({float(high):g}) must be above vehicle.min_speed "
+        f"({float(low):g}) {defaults}"
     )
 
 
@@ -102,7 +106,10 @@ def _tire_table(sc: Scenario) -> str | None:
 
 def _log_length(sc: Scenario) -> str | None:
     if sc.suspension == "dragged" and sc.operation.log_length is None:
-        return "operation.log_length: required when the logs are dragged"
+        line = "operation.log_length: required when the logs are dragged"
+        if sc.operation.suspension is not None:  # given, not the machine kind's default
+            line += "\noperation.suspension = 'dragged': needs operation.log_length"
+        return line
     return None
 
 
@@ -118,11 +125,15 @@ def _arch(sc: Scenario) -> str | None:
             f"operation.log_length = {op.log_length:g}: too large, it overflows "
             "once converted to feet"
         )
+    needs = (
+        f"the arch log model needs |H| < x with H = hitch height - {offset} ft = {H:.3f} ft "
+        f"and x = 0.8·log length - 1 ft = {x:.3f} ft"
+    )
     return (
         f"operation.log_length ({op.log_length:g}) is too short for the hitch height "
-        f"(vehicle.hitch_height = {v.hitch_height:g}): the arch log model needs |H| < x with "
-        f"H = hitch height - {offset} ft = {H:.3f} ft and x = 0.8·log length - 1 ft "
-        f"= {x:.3f} ft"
+        f"(vehicle.hitch_height = {v.hitch_height:g}): {needs}\n"
+        f"vehicle.hitch_height ({v.hitch_height:g}) is too {'high' if H > 0 else 'low'} for "
+        f"the log length (operation.log_length = {op.log_length:g}): {needs}"
     )
 
 
@@ -154,22 +165,35 @@ def _rigid_log(sc: Scenario) -> str | None:
 
     given_c = "log_cg_distance" if op.log_cg_distance is not None else "the default 0.4·l3·T8"
     if not rules.rigid_log_rests(H, l3, g):
-        return (
-            f"operation.log_length = {op.log_length!r}: with the rigid log model, "
-            f"log_length - operation.hold_distance ({shown(l3 - g)}) must exceed the hold point's "
-            f"height H (vehicle.hitch_height = {v.hitch_height!r}, {shown(H)}); the log would hang "
-            'free: use suspension = "full"'
+        rest = (
+            f"with the rigid log model, log_length - operation.hold_distance ({shown(l3 - g)}) "
+            f"must exceed the hold point's height H (vehicle.hitch_height = "
+            f"{v.hitch_height!r}, {shown(H)}); the log would hang free: use suspension = "
+            '"full"'
         )
+        lines = [f"operation.log_length = {op.log_length!r}: {rest}"]
+        if op.hold_distance is not None:
+            lines.append(f"operation.hold_distance = {op.hold_distance!r}: {rest}")
+        return "\n".join([*lines, f"vehicle.hitch_height = {v.hitch_height!r}: {rest}"])
     if not rules.rigid_log_cg_beyond_hold(c, g):
+        tip = (
+            f"with the rigid log model the hold point (operation.hold_distance = "
+            f"{op.effective_hold_distance!r}) must be nearer the butt than the log's centre of "
+            f"gravity ({given_c}, {shown(c)}); the log would tip about the hold point"
+        )
+        other = "log_cg_distance" if op.log_cg_distance is not None else "log_length"
         return (
             f"operation.hold_distance = {op.effective_hold_distance!r}: with the rigid log "
             f"model it must be less than the log's centre of gravity ({given_c}, "
-            f"{shown(c)}); the log would tip about the hold point"
+            f"{shown(c)}); the log would tip about the hold point\n"
+            f"operation.{other} = {getattr(op, other)!r}: {tip}"
         )
     if not rules.rigid_log_cg_on_log(c, l3):
         return (
             f"operation.log_cg_distance = {op.log_cg_distance!r}: must be less than "
-            f"log_length ({op.log_length!r}) with the rigid log model"
+            f"log_length ({op.log_length!r}) with the rigid log model\n"
+            f"operation.log_length = {op.log_length!r}: must be more than log_cg_distance "
+            f"({op.log_cg_distance!r}) with the rigid log model"
         )
     return f"operation.log_length = {op.log_length!r}: the rigid log model is not defined"
 
@@ -240,10 +264,17 @@ def _max_load(sc: Scenario) -> str | None:
     if not rules.max_slip_ok(ml.max_slip, sc.traction_model, tracked=sc.is_tracked):
         low = float(rules.lowest_max_slip(sc.traction_model, tracked=sc.is_tracked))
         model = "a tracked machine" if sc.is_tracked else f"the {sc.traction_model} traction model"
-        return (
+        line = (
             f"max_load.max_slip = {ml.max_slip!r}: with {model} it must be in "
             f"[{low:g}, {rules.HIGHEST_MAX_SLIP:g}] (the lowest slip the model reports)"
         )
+        traction = None if sc.model is None else sc.model.traction
+        if traction is not None and not sc.is_tracked:
+            line += (
+                f"\nmodel.traction = {traction!r}: its lowest reported slip is {low:g}, "
+                f"above max_load.max_slip ({ml.max_slip!r})"
+            )
+        return line
     if ml.required_trips is not None and not sc.wants_rut:
         return (
             f"max_load.required_trips = {ml.required_trips!r}: needs max_rut_depth on "

@@ -27,6 +27,7 @@ import math
 import numbers
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
+from itertools import chain
 from typing import Any, Literal, NamedTuple
 
 from pydantic import BaseModel
@@ -323,13 +324,18 @@ def _relations(path: str, p: Mapping[str, Any], problems: list[str]) -> None:
             "fixed value)"
         )
     low, high = p.get("low"), p.get("high")
-    if low is not None and high is not None and not low < high:
+    if low is not None and high is not None and not low < high:  # a line at each
         problems.append(f"{path}.low = {low:g}: must be below high ({high:g})")
+        problems.append(f"{path}.high = {high:g}: must be above low ({low:g})")
     mode = p.get("mode")
     if mode is not None and low is not None and high is not None and not low <= mode <= high:
         problems.append(
             f"{path}.mode = {mode:g}: must lie within [low, high] = [{low:g}, {high:g}]"
         )
+        if mode < low:
+            problems.append(f"{path}.low = {low:g}: must be at most the mode ({mode:g})")
+        if mode > high:
+            problems.append(f"{path}.high = {high:g}: must be at least the mode ({mode:g})")
 
 
 def _field_range(path: str, raw: Mapping[str, Any]) -> tuple[float, float, bool] | str | None:
@@ -461,9 +467,12 @@ _PLAIN = frozenset({float, int, str, bool, type(None)})
 def _plain_tables(tables: list[Any]) -> bool:
     """True when ``tables`` are dicts of plain values only (no table among them, so no
     distribution): a trail's 10,000 segments looked at in one pass."""
-    if not all(type(t) is dict for t in tables):
+    if not set(map(type, tables)) <= _DICT:
         return False
-    return {type(v) for t in tables for v in t.values()} <= _PLAIN
+    return set(map(type, chain.from_iterable(map(dict.values, tables)))) <= _PLAIN
+
+
+_DICT = frozenset({dict})
 
 
 def _is_table(prefix: str, key: str, value: Any) -> bool:

@@ -288,7 +288,9 @@ def describe_error(
     if msg.startswith("Value error, "):
         msg = msg[len("Value error, ") :]
     if not path:
-        return msg
+        return msg  # a scenario's cross-field rules: lines that start with their paths
+    if msg.startswith("."):  # a table's rule, a line at each field (".gears[2].speed = …")
+        return "\n".join(f"{path}{line}" for line in msg.split("\n"))
     path = _validator_path(path, msg)
     if etype.endswith("_type") or etype.endswith("_parsing"):
         msg = f"wrong type ({type(value).__name__}); {msg[0].lower()}{msg[1:]}"

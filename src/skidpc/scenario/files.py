@@ -9,6 +9,7 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any, Literal
 
+from ..file_names import name_problem
 from .convert import vehicle_from_us
 from .distributions import Distributions, split_distributions
 from .errors import BRITISH, ScenarioError, close_match, cut, shown
@@ -85,12 +86,10 @@ def _parse_json(text: str, source: str) -> Any:
 def read_raw(path: Path) -> Any:
     """Read a .toml or .json file into plain data; raise :class:`ScenarioError`."""
     source = str(path)
-    try:
-        exists = path.exists()
-    except (OSError, ValueError) as exc:  # a part over 255 bytes, a loop of links, a NUL
-        reason = getattr(exc, "strerror", None) or str(exc)
-        raise ScenarioError(cut(source), [f"cannot be looked up ({reason})"]) from None
-    if not exists:
+    problem = name_problem(path)  # a part over 255 bytes, a loop of links, a NUL
+    if problem is not None:
+        raise ScenarioError(cut(source), [problem])
+    if not path.exists():
         raise ScenarioError(source, ["file not found"])
     if path.is_dir():
         raise ScenarioError(source, ["is a folder, not a scenario file"])

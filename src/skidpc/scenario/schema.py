@@ -135,9 +135,10 @@ class Tires(StrictModel):
     @model_validator(mode="after")
     def _rim_inside_tire(self) -> Self:
         if not rules.rim_inside_tire(self.rim_diameter, self.diameter):
-            raise ValueError(
-                f"rim_diameter ({self.rim_diameter:g}) must be smaller than the tire "
-                f"diameter ({self.diameter:g})"
+            rim, tire = self.rim_diameter, self.diameter
+            raise ValueError(  # one line at each field (a leading "." is the table's path)
+                f".rim_diameter = {rim:g}: must be smaller than the tire diameter ({tire:g})\n"
+                f".diameter = {tire:g}: must be larger than the rim diameter ({rim:g})"
             )
         return self
 
@@ -211,10 +212,25 @@ class TrackedSkidder(VehicleCommon):
         speeds = [g.speed for g in self.gears]
         pulls = [g.drawbar_pull for g in self.gears]
         if not rules.rising(speeds):
-            raise ValueError(f"gear speeds must rise from the lowest gear; got {speeds}")
+            raise ValueError(_out_of_order("speed", speeds, "rise"))
         if not rules.falling(pulls):
-            raise ValueError(f"gear drawbar pulls must fall from the lowest gear; got {pulls}")
+            raise ValueError(_out_of_order("drawbar_pull", pulls, "fall"))
         return self
+
+
+def _out_of_order(name: str, values: list[float], way: str) -> str:
+    """The lines of a gear order broken between neighbours: one at each gear of every
+    pair out of order (a leading "." is the table's path), with the whole list."""
+    what = "speeds" if name == "speed" else "drawbar pulls"
+    rule = f"gear {what} must {way} from the lowest gear; got {values}"
+    lines: dict[str, None] = {}
+    for i in range(len(values) - 1):
+        a, b = values[i], values[i + 1]
+        if (b > a) if way == "rise" else (b < a):
+            continue
+        lines[f".gears[{i + 1}].{name} = {a:g}: {rule}"] = None
+        lines[f".gears[{i + 2}].{name} = {b:g}: {rule}"] = None
+    return "\n".join(lines)
 
 
 Vehicle = Annotated[

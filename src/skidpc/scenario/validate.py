@@ -26,7 +26,8 @@ US_FORM_NOTE = " (once converted to US units)"
 def _problems(exc: ValidationError, raw: Mapping[str, Any]) -> list[str]:
     # each line once, in order (a dict: 50,000 errors of 10,000 bad segments compared
     # with a list were 17 s)
-    return list(dict.fromkeys(describe_error(err, raw) for err in exc.errors()))
+    lines = (line for err in exc.errors() for line in describe_error(err, raw).split("\n"))
+    return list(dict.fromkeys(lines))  # a rule between fields: a line at each
 
 
 def _checked(
