@@ -27,7 +27,7 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, Any
 
-from .scenario import Scenario, scenario_in_units
+from .scenario import Scenario
 from .scenario.plausible import (
     PLAUSIBLE,
     Range,
@@ -178,11 +178,25 @@ def plausibility_warnings(sc: Scenario) -> list[Diagnostic]:
     """Every plausibility warning of a valid scenario: the verdict on its units when its
     numbers look like the other system's (``units_mismatch``), the implausible values it
     does not cover (in the scenario's own units), then implausible combinations."""
-    data = scenario_in_units(sc, sc.units)
+    data = _own_data(sc)
     findings = _findings(data, sc.units)  # once for both
     verdict, covered = units_verdict(data, sc.units, "units" in sc.model_fields_set, findings)
     values = value_warnings(data, sc.units, covered, findings[0])
     return ([verdict] if verdict else []) + values + combination_warnings(sc) + _reversed(sc)
+
+
+def _own_data(sc: Scenario) -> dict[str, Any]:
+    """What the findings read of ``scenario_in_units(sc, sc.units)``: the scenario's data
+    in its own units, each segment's values as the validated segment holds them (its
+    fields in order, an absent optional value None), not dumped afresh: the findings
+    take None for a field a segment does not give, and compare only the numbers (a trail
+    of 10,000 segments is not copied for them)."""
+    decorators = type(sc.segment[0]).__pydantic_decorators__ if sc.segment else None
+    if decorators is not None and (decorators.field_serializers or decorators.model_serializers):
+        return sc.model_dump(exclude_none=True)  # a segment dumps otherwise than it holds
+    data = sc.model_dump(exclude_none=True, exclude={"segment"})
+    data["segment"] = list(map(vars, sc.segment))
+    return data
 
 
 def _reversed(sc: Scenario) -> list[Diagnostic]:

@@ -288,7 +288,7 @@ def rut_curve_table(
     rows = np.asarray(curves).reshape(len(curves), -1)[:, [m - 1 for m in trips]].T.tolist()
     spec = f".{RUT_DEPTH_DECIMALS}f"
     for m, depths in zip(trips, rows, strict=True):  # round trip m, every segment
-        table.add_row(str(m), *(format(v, spec) for v in depths))
+        table.add_row(str(m), *map(format, depths, repeat(spec)))
     to_limit = [f"> {r.passes}" if r.passes_exceed_limit else str(r.passes) for r in result.rut]
     table.add_row("trips to limit", *to_limit, style="bold")
     return table

@@ -60,7 +60,7 @@ ARRAY_JSON_CHUNK = 500
 
 def array_json_pieces(
     data: dict[str, Any], key: str, newline: bool = False, chunk: int = ARRAY_JSON_CHUNK
-) -> Iterator[bytes]:
+) -> Iterator[bytes | memoryview]:
     """:func:`array_json` of ``data``, whose top-level ``key`` holds a long list, made and
     yielded ``chunk`` items at a time: the same bytes, joined, without the whole text in
     memory at once (142 MB for the rut curves of 10,000 segments, every page of it
@@ -88,7 +88,9 @@ def array_json_pieces(
         if not (last or text.endswith(close)):
             raise AssertionError("array_json_pieces: an unexpected layout")  # never seen
         yield text[:start] if at == 0 else b",\n    "
-        yield text[start:] if last else text[start : -len(close)]
+        # a view, not a copy: the chunk's megabytes are written as orjson made them
+        piece = memoryview(text)
+        yield piece[start:] if last else piece[start : -len(close)]
 
 
 def _write(

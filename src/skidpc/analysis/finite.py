@@ -11,6 +11,7 @@ unit of a run that produces nothing (a turn weight of 0) is null with the info
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from itertools import repeat
 from operator import itemgetter
 from typing import Any
@@ -94,7 +95,7 @@ def _max_load_nulled(ml: MaxLoad, notes: list[Diagnostic]) -> MaxLoad:
     return out
 
 
-def all_finite(objs: list[Any]) -> bool:
+def all_finite(objs: Sequence[Any]) -> bool:
     """True when every float field of every one of ``objs`` (and of their nested models)
     is finite, found column by column: the sum of a column of floats is finite only when
     each of them is. False also when a sum of finite floats overflows, or the objects are
@@ -103,11 +104,15 @@ def all_finite(objs: list[Any]) -> bool:
     if not objs:
         return True
     cls = type(objs[0])
-    if any(type(o) is not cls for o in objs) or not issubclass(cls, BaseModel):
+    if set(map(type, objs)) != {cls} or not issubclass(cls, BaseModel):
         return False
     dicts = [o.__dict__ for o in objs]
-    for name in cls.model_fields:
-        column = list(map(itemgetter(name), dicts))
+    names = list(cls.model_fields)
+    if not names:
+        return True
+    # each object's fields in one call (a tuple), the tuples then turned into columns
+    rows = map(itemgetter(*names), dicts) if len(names) > 1 else ((d[names[0]],) for d in dicts)
+    for column in zip(*rows, strict=True):
         if isinstance(column[0], BaseModel):
             if not all_finite(column):
                 return False

@@ -212,7 +212,7 @@ def _inline(lines: list[str]) -> Found | None:
     comma = True
     for end in range(start + 1, len(lines)):
         line = lines[end]
-        if _CLOSE.fullmatch(line):
+        if line[:1] == "]" and _CLOSE.fullmatch(line):  # the close starts its line
             segments = _inline_tables(insides)
             if segments is None:
                 return None
@@ -239,17 +239,20 @@ def _inline_tables(insides: list[str]) -> list[dict[str, Any]] | None:
     number of the same value and type; ``true`` and ``false`` are JSON's): they are read
     at once by the JSON reader, a key given twice found by counting the ``=``. With any
     of those characters, the tables are read pair by pair."""
-    if any(c in inside for inside in insides for c in "\"'#+"):
+    joined = "\n".join(insides)  # no inside holds a newline
+    if any(c in joined for c in "\"'#+"):
         return _tables_pair_by_pair(insides)
     if not insides:
         return []
     # "distance = 600, slope = -2.5" -> {"distance":600,"slope":-2.5}: spaces and tabs
     # are only around keys and values, a comma or an equals sign only between them
-    block = "\n".join(insides).replace(" ", "").replace("\t", "")
+    block = joined.replace(" ", "").replace("\t", "")
     block = block.replace(",", ',"').replace("=", '":').replace("\n", '},{"')
     tables: list[dict[str, Any]] = json.loads('[{"' + block + "}]")
-    if any(len(t) != inside.count("=") for t, inside in zip(tables, insides, strict=True)):
-        return None  # a key twice: tomllib's error
+    # each pair has one "=" and a table no more keys than pairs: the counts are equal
+    # for every table only when their sums are (a key twice: tomllib's error)
+    if len(tables) != len(insides) or sum(map(len, tables)) != joined.count("="):
+        return None
     return tables
 
 

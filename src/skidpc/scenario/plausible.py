@@ -13,11 +13,14 @@ from __future__ import annotations
 from collections import Counter
 from collections.abc import Callable, Iterator
 from functools import partial
-from typing import Any, NamedTuple
+from typing import TYPE_CHECKING, Any, NamedTuple
 
 import numpy as np
 
 from ..units import UnitSystem
+
+if TYPE_CHECKING:  # pragma: no cover
+    import numpy.typing as npt
 
 
 class Range(NamedTuple):  # a NamedTuple, not a dataclass: made at once, as every command starts
@@ -169,7 +172,7 @@ def _segment_findings(
     """:func:`_findings` of the segments, a field at a time (a trail of 10,000 segments
     has 70,000 numbers), the findings in the order of the segments and their fields."""
     names = list(dict.fromkeys(name for seg in segments[:1] for name in seg))
-    names += sorted({name for seg in segments for name in seg} - set(names))
+    names += sorted(set().union(*segments) - set(names))
     found: list[tuple[int, int, _Finding]] = []
     own_only = 0
     for name in names:
@@ -179,10 +182,7 @@ def _segment_findings(
         (low, high), (o_low, o_high) = rng.bounds(system), rng.bounds(other)
         zero_ok = ("segment", name) in ZERO_IS_DEFAULT
         column: list[Any] = [seg.get(name) for seg in segments]
-        # the numbers as floats (NaN where the field is missing or not a number: a bool's
-        # type is bool, not int) and where they are given
-        given = np.fromiter((type(v) in _NUMBERS for v in column), bool, len(column))
-        x = np.fromiter((v if type(v) in _NUMBERS else np.nan for v in column), float, len(column))
+        given, x = _numbers_column(column)
         inside = (low <= x) & (x <= high)
         outside = given & ~inside
         if zero_ok:
@@ -196,6 +196,25 @@ def _segment_findings(
             found.append((i, list(segments[i - 1]).index(name), finding))
     found.sort(key=lambda f: (f[0], f[1]))
     return [f for _, _, f in found], own_only
+
+
+def _numbers_column(column: list[Any]) -> tuple[npt.NDArray[np.bool_], npt.NDArray[np.float64]]:
+    """Where ``column``'s values are numbers (a bool's type is bool, not int), and the
+    values as floats (NaN where the field is missing or not a number). A column of
+    numbers only (every segment gives the field), or of None only (none gives it), is
+    made at once, without a Python step a value."""
+    types = set(map(type, column))
+    if types <= _NUMBER_TYPES:
+        return np.ones(len(column), dtype=bool), np.array(column, dtype=float)
+    if types == _NONE_TYPE:  # a field no segment gives
+        return np.zeros(len(column), dtype=bool), np.full(len(column), np.nan)
+    given = np.fromiter((type(v) in _NUMBERS for v in column), bool, len(column))
+    x = np.fromiter((v if type(v) in _NUMBERS else np.nan for v in column), float, len(column))
+    return given, x
+
+
+_NUMBER_TYPES = frozenset(_NUMBERS)
+_NONE_TYPE = {type(None)}
 
 
 def _paths(found: list[_Finding], segments: int) -> list[str]:
