@@ -104,6 +104,17 @@ def test_in_si_the_mc_table_and_csv_put_m3_before_mbf_and_ccf(tmp_path: Path) ->
     ]  # fmt: skip
 
 
+COMPARE = [
+    "compare",
+    CABLE,
+    "--preset",
+    "cable-skidder-jd-640-class",
+    "--preset",
+    "grapple-skidder-cat-535b-class",
+]
+UNIT = str(EXAMPLES / "sale_unit" / "north_unit.toml")
+
+
 @pytest.mark.parametrize(
     ("args", "units"),
     [
@@ -115,6 +126,14 @@ def test_in_si_the_mc_table_and_csv_put_m3_before_mbf_and_ccf(tmp_path: Path) ->
             {
                 "output": {"production_mbf_per_hour": "MBF/hr"},
                 "inputs": {"operation.turn_weight": "lb", "segment[*].cone_index": "psi"},
+            },
+        ),
+        (COMPARE, {"settings": {"operating_cost": "$/hr", "turn_weight": "lb"}}),
+        (
+            ["unit", UNIT],  # the north unit counts MBF (its volume_unit)
+            {
+                "unit": {"total_volume": "MBF", "total_hours": "hr", "cost_per_unit": "$/MBF"},
+                "trails": {"volume": "MBF", "production_per_hour": "MBF/hr", "cost": "$"},
             },
         ),
     ],
@@ -134,6 +153,10 @@ def test_every_json_output_carries_the_version_the_file_and_the_units(
     for table, fields in units.items():
         for name, unit in fields.items():
             assert data["quantity_units"][table][name] == unit
+    # each run inside a comparison or a sale unit carries its own (the trails in US units)
+    runs = data.get("results") or [t["result"] for t in data.get("trails", [])]
+    assert len(runs) == {"compare": 2, "unit": 3}.get(args[0], 0)
+    assert all(run["quantity_units"]["summary"]["turn_weight"] == "lb" for run in runs)
 
 
 def test_the_sensitivity_csv_carries_the_units_of_the_inputs_and_the_quantity() -> None:
@@ -145,49 +168,6 @@ def test_the_sensitivity_csv_carries_the_units_of_the_inputs_and_the_quantity() 
     )
     weight = next(line.split(",") for line in lines if line.startswith("operation.turn_weight"))
     assert weight[1] == "lb" and weight[-2:] == ["production_mbf_per_hour", "MBF/hr"]
-
-
-COMPARE = [
-    "compare",
-    CABLE,
-    "--preset",
-    "cable-skidder-jd-640-class",
-    "--preset",
-    "grapple-skidder-cat-535b-class",
-]
-UNIT = str(EXAMPLES / "sale_unit" / "north_unit.toml")
-
-
-@pytest.mark.parametrize(
-    ("args", "units"),
-    [
-        (COMPARE, {"settings": {"operating_cost": "$/hr", "turn_weight": "lb"}}),
-        (
-            ["unit", UNIT],  # the north unit counts MBF (its volume_unit)
-            {
-                "unit": {"total_volume": "MBF", "total_hours": "hr", "cost_per_unit": "$/MBF"},
-                "trails": {"volume": "MBF", "production_per_hour": "MBF/hr", "cost": "$"},
-            },
-        ),
-    ],
-    ids=["compare", "unit"],
-)
-def test_the_comparison_and_sale_unit_json_carry_the_version_the_file_and_the_units(
-    args: list[str], units: dict[str, dict[str, str]]
-) -> None:
-    from skidpc import __version__
-
-    r = runner.invoke(app, [*args, "--format", "json"])
-    assert r.exit_code == 0, r.output
-    data = json.loads(r.stdout)
-    assert list(data)[-3:] == ["skidpc_version", "source", "quantity_units"]
-    assert data["skidpc_version"] == __version__ and data["source"] == args[1]
-    for table, fields in units.items():
-        for name, unit in fields.items():
-            assert data["quantity_units"][table][name] == unit
-    # each run inside carries its own units (the trail's scenario is in US units)
-    runs = data["results"] if args[0] == "compare" else [t["result"] for t in data["trails"]]
-    assert all(run["quantity_units"]["summary"]["turn_weight"] == "lb" for run in runs)
 
 
 @pytest.mark.parametrize(
