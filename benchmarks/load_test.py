@@ -242,7 +242,11 @@ async def mixed(
 
 def report_mixed(tally: Tally, statuses: dict[int, int], heavy: int, kind: str) -> None:
     lat = sorted(tally.latencies)
-    q = statistics.quantiles(lat, n=100) if len(lat) >= 2 else [float("nan")] * 99
+    q = (
+        statistics.quantiles(lat, n=100, method="inclusive")
+        if len(lat) >= 2
+        else [float("nan")] * 99
+    )
     what = (
         "POST /api/check of 10,000 invalid segments"
         if kind == "check"
@@ -381,7 +385,11 @@ def main() -> None:
             server.kill()
             server.wait(10)
     done = len(tally.latencies)
-    q = statistics.quantiles(tally.latencies, n=100) if done >= 2 else [float("nan")] * 99
+    q = (
+        statistics.quantiles(tally.latencies, n=100, method="inclusive")
+        if done >= 2
+        else [float("nan")] * 99
+    )
     app = statistics.median(tally.server) if tally.server else float("nan")
     per = 1000 / max(done, 1)
     print(

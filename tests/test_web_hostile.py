@@ -155,6 +155,45 @@ def test_no_500_for_a_hostile_body_and_the_problem_names_the_field(
                 assert field in r.text, (path, r.text[:300])
 
 
+def test_the_lone_surrogate_scan_runs_off_the_event_loop_and_only_when_needed(
+    client: TestClient, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """The scan for a lone surrogate's escape tries every byte (some 24 ms a megabyte);
+    20 heavy bodies scanned on the event loop stalled every other request for 0.4 s. A
+    body without a surrogate's escape is not scanned; one with it is scanned in a thread
+    (no event loop running there), and still refused at its field."""
+    import asyncio
+    import re
+
+    from skidpc.web import middleware
+
+    real = middleware._LONE_SURROGATE
+    loops: list[bool] = []
+
+    class Watched:
+        def search(self, body: bytes) -> re.Match[bytes] | None:
+            try:
+                asyncio.get_running_loop()
+                loops.append(True)
+            except RuntimeError:
+                loops.append(False)
+            return real.search(body)
+
+    monkeypatch.setattr(middleware, "_LONE_SURROGATE", Watched())
+    as_json = {"content-type": "application/json"}
+    plain = json.dumps({**EXAMPLE, "title": "Trail \u00e9 3"}).encode()  # escaped: \u00e9
+    assert b"\\u00e9" in plain
+    assert client.post("/api/check", content=plain, headers=as_json).json()["ok"] is True
+    assert loops == []
+    r = client.post("/api/run", content=b'{"title":"trail \\ud800 3"}', headers=as_json)
+    assert r.status_code == 422 and r.json()["errors"][0].startswith("title: text with a lone")
+    assert loops == [False]  # scanned once, in a worker thread
+    emoji = json.dumps({**EXAMPLE, "title": "Trail \U0001f332"}).encode()  # a pair: fine
+    assert b"\\ud83c" in emoji
+    assert client.post("/api/check", content=emoji, headers=as_json).json()["ok"] is True
+    assert loops == [False, False]
+
+
 def test_a_deep_body_names_the_path_where_it_goes_over(client: TestClient) -> None:
     raw = {**EXAMPLE, "segment": [EXAMPLE["segment"][0], {"soil": _deep(MAX_DEPTH + 5)}]}
     r = client.post("/api/run", json=raw)

@@ -285,8 +285,8 @@ async def body_refusal(scope: Scope, body: bytes) -> Response | None:
         body.decode("utf-8")
     except UnicodeDecodeError as exc:  # JSON is UTF-8 (RFC 8259), else a lone surrogate
         return _refused_body(scope, "Invalid text", [f"body: not UTF-8 text (byte {exc.start})"])
-    if _LONE_SURROGATE.search(body):
-        paths = surrogate_paths(body)
+    if _may_hold_surrogate(body):  # the regex tries every byte (24 ms a megabyte): a thread
+        paths = await anyio.to_thread.run_sync(_lone_surrogate_paths, body)
         if paths:
             return _refused_body(scope, "Invalid text", paths[:50])
     if not shape_is_fine(body):
@@ -315,6 +315,17 @@ async def _read_body(receive: Receive, limit: int = MAX_BODY_BYTES) -> tuple[byt
         chunks.append(chunk)
         more = message.get("more_body", False)
     return b"".join(chunks), False
+
+
+def _may_hold_surrogate(body: bytes) -> bool:
+    """Whether ``body`` has a surrogate's escape (``\\ud800``-``\\udfff``) at all: a
+    search in C, a few microseconds for a megabyte; only then is it looked at closely."""
+    return b"\\ud" in body or b"\\uD" in body
+
+
+def _lone_surrogate_paths(body: bytes) -> list[str]:
+    """:func:`surrogate_paths` of a body whose escapes include a lone surrogate."""
+    return surrogate_paths(body) if _LONE_SURROGATE.search(body) else []
 
 
 def surrogate_paths(body: bytes) -> list[str]:
