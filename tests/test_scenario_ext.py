@@ -221,6 +221,16 @@ def test_refused_by_replace_too(skidder: Scenario) -> None:
     with pytest.raises(ScenarioError, match=r"max_load\.max_slip = 0\.05: with the ashmore"):
         skidder.replace({"max_load.max_slip": 0.05})
     assert skidder.replace({"max_load.max_slip": 0.05, "model.traction": "brixius"})
+    # with the traction model given, the rule is said at model.traction too (ashmore's
+    # lowest reported slip is 0.0911)
+    with pytest.raises(ScenarioError) as refused:
+        skidder.replace({"max_load.max_slip": 0.05, "model.traction": "ashmore"})
+    assert refused.value.problems == [
+        "max_load.max_slip = 0.05: with the ashmore traction model it must be in "
+        "[0.0911, 0.55] (the lowest slip the model reports)",
+        "model.traction = 'ashmore': its lowest reported slip is 0.0911, above "
+        "max_load.max_slip (0.05)",
+    ]
 
 
 #: (example file, data to set, path the line starts with, text it holds): another family.
@@ -551,3 +561,28 @@ def test_templates_show_part_c_and_uncomment_to_a_valid_scenario(kind: str, unit
         assert us.brakes is not None
         assert us.brakes.brake_power == pytest.approx(50, rel=tolerance)
     assert validate_scenario(tomllib.loads(text)).model is None
+
+
+# ------------------------------------------------------- a rule said at each of its fields
+def test_speeds_out_of_order_are_said_at_both_fields() -> None:
+    raw = _set(_set(_raw("cable_skidder.toml"), "vehicle.min_speed", 3), "vehicle.max_speed", 1)
+    defaults = "after the defaults (absent or 0 means the default)"
+    assert _problems(raw) == [
+        f"vehicle.min_speed: min_speed (3) must be below vehicle.max_speed (1) {defaults}",
+        f"vehicle.max_speed: max_speed (1) must be above vehicle.min_speed (3) {defaults}",
+    ]
+
+
+def test_dragged_logs_without_a_length_are_said_at_the_suspension_given() -> None:
+    raw = _raw("forwarder.toml")  # a forwarder carries its logs: suspension "full" by default
+    del raw["operation"]["log_length"]
+    assert validate_scenario(raw).suspension == "full"
+    raw["operation"]["suspension"] = "dragged"
+    assert _problems(raw) == [
+        "operation.log_length: required when the logs are dragged",
+        "operation.suspension = 'dragged': needs operation.log_length",
+    ]
+    skidder = _raw("cable_skidder.toml")  # a skidder drags by default: without its
+    del skidder["operation"]["log_length"]  # suspension line, nothing is said there
+    del skidder["operation"]["suspension"]
+    assert _problems(skidder) == ["operation.log_length: required when the logs are dragged"]

@@ -177,9 +177,9 @@ def _rigid_log(sc: Scenario) -> str | None:
         return "\n".join([*lines, f"vehicle.hitch_height = {v.hitch_height!r}: {rest}"])
     if not rules.rigid_log_cg_beyond_hold(c, g):
         tip = (
-            f"with the rigid log model the hold point (operation.hold_distance = "
-            f"{op.effective_hold_distance!r}) must be nearer the butt than the log's centre of "
-            f"gravity ({given_c}, {shown(c)}); the log would tip about the hold point"
+            f"with the rigid log model the hold distance (operation.hold_distance = "
+            f"{op.effective_hold_distance!r}) must be less than the log's centre of gravity "
+            f"({given_c}, {shown(c)}); the log would tip about the hold point"
         )
         other = "log_cg_distance" if op.log_cg_distance is not None else "log_length"
         return (
@@ -269,7 +269,7 @@ def _max_load(sc: Scenario) -> str | None:
             f"[{low:g}, {rules.HIGHEST_MAX_SLIP:g}] (the lowest slip the model reports)"
         )
         traction = None if sc.model is None else sc.model.traction
-        if traction is not None and not sc.is_tracked:
+        if traction is not None and not sc.is_tracked and ml.max_slip < low:
             line += (
                 f"\nmodel.traction = {traction!r}: its lowest reported slip is {low:g}, "
                 f"above max_load.max_slip ({ml.max_slip!r})"
