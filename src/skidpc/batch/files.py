@@ -69,6 +69,7 @@ def with_units(frame: pd.DataFrame) -> pd.DataFrame:
     (``turn_weight_kg``), empty in the other system's rows. The input columns (field paths,
     in each row's own units, as the table gave them) keep their names."""
     systems: list[UnitSystem] = [s for s in ("us", "si") if (frame["units"] == s).any()]
+    rows_of = {s: frame["units"] == s for s in systems} if len(systems) > 1 else {}
     columns: dict[str, pd.Series] = {}
     for name in frame.columns:
         units = {s: u for s in systems if (u := _result_unit(name, s)) is not None}
@@ -78,10 +79,18 @@ def with_units(frame: pd.DataFrame) -> pd.DataFrame:
             columns[_named(name, next(iter(units.values())))] = frame[name]
         else:
             for system, unit in units.items():
-                columns[_named(name, unit)] = frame[name].where(frame["units"] == system)
+                columns[_named(name, unit)] = frame[name].where(rows_of[system])
     import pandas as pd
 
     return pd.DataFrame(columns)
+
+
+def _mc_parts(name: str) -> tuple[str, str] | None:
+    """(summary field, statistic) of an ``mc.FIELD.STAT`` column; None for another."""
+    if name.startswith("mc.") and name.count(".") == 2:
+        _, field, stat = name.split(".")
+        return field, stat
+    return None
 
 
 def _result_unit(name: str, system: UnitSystem) -> str | None:
@@ -90,18 +99,17 @@ def _result_unit(name: str, system: UnitSystem) -> str | None:
     from ..results import Summary
     from ..units import unit_of
 
-    field = name.split(".")[1] if name.startswith("mc.") and name.count(".") == 2 else name
-    field = "turn_weight" if field == "max_load" else field
+    mc = _mc_parts(name)
+    field = name if mc is None else mc[0]
+    field = "turn_weight" if field == "max_load" else field  # the largest turn weight
     if "_per_" in field or field not in Summary.model_fields:
         return None
     return unit_of(Summary, field, system)
 
 
 def _named(name: str, unit: str) -> str:
-    if name.startswith("mc.") and name.count(".") == 2:
-        _, field, stat = name.split(".")
-        return f"mc.{field}_{unit}.{stat}"
-    return f"{name}_{unit}"
+    mc = _mc_parts(name)
+    return f"{name}_{unit}" if mc is None else f"mc.{mc[0]}_{unit}.{mc[1]}"
 
 
 def write_table(frame: pd.DataFrame, path: Path) -> None:

@@ -15,6 +15,7 @@ from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 
+from ..file_names import name_problem
 from .common import (
     EXIT_MODEL_ERROR,
     EXIT_OK,
@@ -206,10 +207,10 @@ def batch_command(
     when some failed or were refused, 2 for a bad table or option."""
     from ..batch import TableError, read_table, run_batch
     from ..scenario import ScenarioError
-    from .files import lookup_problem, output_problem, shown
+    from .files import output_problem, shown
 
     for option, given in (("", table), ("--scenario ", scenario), ("-o ", output)):
-        if given is not None and (problem := lookup_problem(given)) is not None:
+        if given is not None and (problem := name_problem(given)) is not None:
             raise fail_invalid(f"{option}{shown(given)}: {problem}")  # a name too long
     _check_options(output, workers, dask)
     if output is not None:  # not onto the table, the base scenario or the user's files

@@ -32,17 +32,10 @@ def shown(path: Path | str) -> str:
     return f"{text[:SHOWN_NAME]}… ({len(text)} characters)"
 
 
-def lookup_problem(path: Path) -> str | None:
-    """Why the name ``path`` cannot be looked up at all, in words (a part of it over the
-    file system's 255 bytes, a loop of symbolic links; :func:`skidpc.file_names.lookup_problem`);
-    None when it can be, existing or not."""
-    return name_problem(path)
-
-
 def input_problem(path: Path) -> str | None:
     """Why ``path`` cannot be a scenario file, in one line; None if it may be one."""
     name = shown(path)
-    lookup = lookup_problem(path)
+    lookup = name_problem(path)
     if lookup is not None:
         return f"{name}: {lookup}"
     if not path.exists():
@@ -127,7 +120,7 @@ def output_problem(
     user's catalogue machines and tire tables (:func:`user_inputs` of ``catalog``) are
     inputs of every command."""
     name = shown(output)
-    lookup = lookup_problem(output)
+    lookup = name_problem(output)
     if lookup is not None:
         return f"{option} {name}: {lookup}"
     protected = [(p, what) for p in inputs] + list(others) + user_inputs(catalog)

@@ -206,10 +206,10 @@ def _label(option: str, path: Path) -> str:
 
 def _check_names(output: Path, named: list[tuple[str, Path | None]]) -> None:
     """Exit 2 in one line when a file's name cannot be looked up (too long, a loop)."""
-    from .files import lookup_problem
+    from ..file_names import name_problem
 
     for option, path in [("-o", output), *named]:
-        problem = None if path is None else lookup_problem(path)
+        problem = None if path is None else name_problem(path)
         if problem is not None:
             assert path is not None
             raise fail_invalid(f"{_label(option, path)}: {problem}")
