@@ -58,7 +58,10 @@ def test_a_sweep_over_its_budget_is_refused_in_one_line() -> None:
     with pytest.raises(SweepBudgetError) as err:
         skidpc.sweep(sc, {"operation.turn_weight": np.linspace(1000, 8000, 1_001)})
     line = one_line(err.value)
-    assert line.startswith("sweep: 1,000 segments × 1,001 variants is 1 M segment evaluations")
+    # 1,001,000 rounds to "1 M", the limit's own text: said in full
+    assert line.startswith(
+        "sweep: 1,000 segments × 1,001 variants is 1,001,000 segment evaluations"
+    )
     assert "the limit is 1 M" in line and "at most 1,000 on this trail" in line
     assert isinstance(err.value, ScenarioError) and err.value.limit == MAX_SWEEP_EVALUATIONS
     assert err.value.source == "sweep"
@@ -159,3 +162,70 @@ def test_a_batch_in_chunks_gives_the_same_rows(monkeypatch: pytest.MonkeyPatch) 
     chunked = run_batch(table, base)
     pd.testing.assert_frame_equal(chunked, whole)
     assert not whole["ok"].all() and whole["ok"].any()  # failures and successes both
+
+
+def test_the_budget_benchmark_runs_the_largest_accepted_jobs() -> None:
+    """``benchmarks/bench_budgets.py`` measures jobs at each budget's edge: each accepted,
+    and the same job one step larger refused in one line."""
+    from skidpc.analysis.maxload import MAX_SEARCH_EVALUATIONS, grid_points
+    from skidpc.uncertainty.montecarlo import MAX_SEGMENT_EVALUATIONS
+
+    from .conftest import benchmark_module
+
+    bench = benchmark_module("bench_budgets")
+    # oat: s segments with a distribution each evaluate s (2 s + 1) rows × segments
+    # 1,580 × 3,161 = 4,994,380 ≤ 5 M < 1,581 × 3,163 = 5,000,703
+    s = bench._oat_segments()
+    assert s == 1_580 and s * (2 * s + 1) <= MAX_SEGMENT_EVALUATIONS
+    # Sobol': 2,441 segments × 2,048 rows = 4,999,168 ≤ 5 M; 2,442 × 2,048 is over
+    assert 2_441 * 2_048 <= MAX_SEGMENT_EVALUATIONS < 2_442 * 2_048
+    # max_load: 66,633 lb → floor(3 × 66,633 / 100) + 1 = 1,999 turn weights
+    assert grid_points(66_633) == 1_999 and MAX_SEARCH_EVALUATIONS >= 10_000 * 1_999
+    four = bench.trail("cable_skidder", 4)["segment"]  # segments 1 and 4: one example's
+    assert four[3]["slope"] == four[0]["slope"] + 3 / 4 / 2  # nudged by i / segments / 2
+    lines = bench.refusals()
+    assert len(lines) == 5 and all("the limit is" in line for line in lines), lines
+    assert lines[0].startswith("draws: 10,000 segments × 501 draws is 5.01 M")
+    assert lines[2].startswith("inputs: 1,581 segments × 3,163 rows")
+    assert lines[4].startswith("max_load: 10,000 segments × 2,002 turn weights")
+
+
+def test_a_count_over_the_limit_never_reads_as_the_limit() -> None:
+    from skidpc.scenario.errors import evaluation_count, over_the_limit
+
+    assert over_the_limit(10_000_000, 5_000_000) == ("10 M segment evaluations; the limit is 5 M")
+    # 5,001,216 rounds to 3 digits as "5 M": said in full
+    assert over_the_limit(5_001_216, 5_000_000).startswith("5,001,216 segment evaluations")
+    # no exponent: 999,999,999 is 1,000 M (not "1e+03 M"), 2.048e9 is 2,048 M
+    assert [evaluation_count(n) for n in (999_999, 18_874_368, 999_999_999, 2_048_000_000)] == [
+        "999,999",
+        "18.9 M",
+        "1,000 M",
+        "2,048 M",
+    ]
+
+
+@pytest.mark.parametrize(
+    ("args", "head", "advice"),
+    [
+        # Morris: r (D + 1) = 50 × 21 = 1,050 rows × 10,000 segments = 10.5 M;
+        # at most 5 M // 10,000 // 21 = 23 trajectories
+        ((10_000, "morris", 50, 20), "samples: 10,000 segments × 1,050 rows (Morris: r = 50", "at most 23 on"),
+        # one at a time: 2 × 10,000 + 1 = 20,001 rows; at most (500 - 1) // 2 = 249 inputs
+        ((10_000, "oat", 0, 10_000), "inputs: 10,000 segments × 20,001 rows (one at a time", "at most 249 on"),
+        # Sobol' of 10,002 rows a sample: not one sample fits 500 rows
+        ((10_000, "sobol", 8, 10_000), "samples: 10,000 segments × 80,016 rows", "even one sample"),
+    ],
+)  # fmt: skip
+def test_a_sensitivity_over_its_budget_says_which_count_to_lower(
+    args: tuple[int, str, int, int], head: str, advice: str
+) -> None:
+    from skidpc.uncertainty.montecarlo import BudgetError
+    from skidpc.uncertainty.sensitivity import check_rows
+
+    with pytest.raises(BudgetError) as err:
+        check_rows(*args)
+    line = one_line(err.value)
+    assert line.startswith(head) and advice in line and err.value.source == "sensitivity"
+    if args[1] != "sobol":  # the same job on a trail 100 times shorter is accepted
+        check_rows(args[0] // 100, *args[1:])

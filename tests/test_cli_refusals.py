@@ -39,14 +39,18 @@ def test_mc_over_its_budget_is_one_line_exit_2() -> None:
 
 
 def test_sensitivity_over_its_budget_is_one_line_exit_2() -> None:
-    # Sobol' without second order evaluates N·(D + 2) rows: 2^20 · (4 + 2) rows of a
-    # 3-segment trail is 18.9 M segment evaluations, over the 5 M budget
+    # Sobol' without second order evaluates N·(D + 2) rows, D the inputs (the example's
+    # cone indices are correlated: one input, with the turn weight two): 2^20 · (2 + 2) =
+    # 4,194,304 rows of a 3-segment trail is 12,582,912 = 12.6 M, over the 5 M budget
     uncertain = EXAMPLES / "uncertain" / "cable_skidder_uncertain.toml"
     args = ["sensitivity", str(uncertain), "--method", "sobol", "--samples", str(2**20)]
     done = runner.invoke(app, args)
     assert done.exit_code == 2
     lines = done.output.strip().splitlines()
-    assert len(lines) == 1 and "rows: 3 segments × 6,291,456 rows is 18.9 M" in lines[0]
+    assert len(lines) == 1, lines
+    head = "samples: 3 segments × 4,194,304 rows (Sobol': N = 1,048,576 × (2 inputs + 2)) is 12.6 M"
+    # the most samples: 5 M // 3 // 4 = 416,666, the power of 2 below it 2^18
+    assert lines[0].startswith(f"{uncertain}: {head}") and "at most 262,144 on" in lines[0]
 
 
 def test_profile_refuses_more_segments_than_a_scenario_holds(tmp_path: Path) -> None:

@@ -25,7 +25,7 @@ from .analysis.pipeline import Evaluation, evaluate
 from .analysis.values import Location, ScenarioValues
 from .results import MaxLoad, RunResult
 from .scenario import Scenario, ScenarioError, apply_preset, load_scenario, validate_scenario
-from .scenario.errors import BudgetError, cut, evaluation_count, shown
+from .scenario.errors import SHORTER_TRAIL, BudgetError, cut, over_the_limit, shown
 from .units import M3_PER_CCF, UnitSystem, input_to_us, output_factor
 
 if TYPE_CHECKING:
@@ -71,9 +71,8 @@ def check_sweep_budget(segments: int, variants: int) -> None:
     most = MAX_SWEEP_EVALUATIONS // max(1, segments)
     line = (
         f"sweep: {segments:,} segment{'s' if segments != 1 else ''} × {variants:,} variants is "
-        f"{evaluation_count(cells)} segment evaluations; the limit is "
-        f"{evaluation_count(MAX_SWEEP_EVALUATIONS)}; sweep fewer variants at a time (at most "
-        f"{most:,} on this trail) or a shorter trail (join segments of the same slope and soil)"
+        f"{over_the_limit(cells, MAX_SWEEP_EVALUATIONS)}; sweep fewer variants at a time (at most "
+        f"{most:,} on this trail) or a shorter trail {SHORTER_TRAIL}"
     )
     raise SweepBudgetError(line, cells)
 

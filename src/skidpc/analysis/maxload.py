@@ -35,7 +35,7 @@ import numpy.typing as npt
 from ..models import rut
 from ..results import MaxLoad, SegmentMaxLoad, built
 from ..scenario import Scenario
-from ..scenario.errors import BudgetError, evaluation_count
+from ..scenario.errors import BudgetError, over_the_limit
 from .machine import MachineModel
 from .pipeline import Evaluation, as_rows, evaluate, machine_model, summary_of
 from .values import ScenarioValues, require_us
@@ -92,8 +92,8 @@ def check_budget(us: Scenario) -> None:
     most = MAX_SEARCH_EVALUATIONS // points
     line = (
         f"max_load: {segments:,} segments × {points:,} turn weights (0 to 3 × the machine's "
-        f"weight every 100 lb) is {evaluation_count(cells)} segment evaluations; the limit "
-        f"is {evaluation_count(MAX_SEARCH_EVALUATIONS)}; use a shorter trail (at most {most:,} "
+        f"weight every 100 lb) is {over_the_limit(cells, MAX_SEARCH_EVALUATIONS)}; "
+        f"use a shorter trail (at most {most:,} "
         "segments for this machine: join segments of the same slope and soil)"
     )
     raise MaxLoadBudgetError(line, cells)

@@ -124,7 +124,24 @@ def evaluation_count(n: int) -> str:
     (a count of draws or samples may be any integer)."""
     if n >= 10**15:
         return count_text(n)
-    return f"{n / 1e6:.3g} M" if n >= 1_000_000 else f"{n:,}"
+    if n < 1_000_000:
+        return f"{n:,}"
+    millions = f"{n / 1e6:.3g}"
+    return f"{millions if 'e' not in millions else format(round(n / 1e6), ',')} M"
+
+
+#: How a budget's line ends its advice of a shorter trail.
+SHORTER_TRAIL = "(join segments of the same slope and soil)"
+
+
+def over_the_limit(cells: int, limit: int) -> str:
+    """``10 M segment evaluations; the limit is 5 M``, as a budget's line says it: the
+    count rounded by :func:`evaluation_count`, in full where the rounding would make it
+    read as the limit (``1,001,000 segment evaluations; the limit is 1 M``)."""
+    count, most = evaluation_count(cells), evaluation_count(limit)
+    if count == most and cells != limit:
+        count = f"{cells:,}"
+    return f"{count} segment evaluations; the limit is {most}"
 
 
 def count_text(n: int) -> str:

@@ -27,7 +27,7 @@ import numpy.typing as npt
 
 from ..json_text import provenance
 from ..scenario import Scenario, ScenarioError, errors
-from ..scenario.errors import count_problem, count_text, evaluation_count
+from ..scenario.errors import SHORTER_TRAIL, count_problem, count_text, over_the_limit
 from ..units import UnitSystem, label, output_factor
 from .distributions import UncertainScenario, load_uncertain
 from .stats import Stats, _stats_dict
@@ -190,23 +190,21 @@ class BudgetError(errors.BudgetError):
         super().__init__(source, line, evaluations, MAX_SEGMENT_EVALUATIONS)
 
 
-def check_budget(
-    segments: int, draws: int, what: str = "draws", source: str = "monte_carlo"
-) -> None:
-    """Raise :class:`BudgetError` (naming the job, ``source``) when ``draws`` (or sample
-    rows: ``what``) of ``segments`` exceed :data:`MAX_SEGMENT_EVALUATIONS`."""
+def check_budget(segments: int, draws: int) -> None:
+    """Raise :class:`BudgetError` when ``draws`` of ``segments`` exceed
+    :data:`MAX_SEGMENT_EVALUATIONS` (a sensitivity analysis: its own
+    :func:`~skidpc.uncertainty.sensitivity.check_rows`)."""
     cells = segments * draws
     if cells <= MAX_SEGMENT_EVALUATIONS:
         return
     most = MAX_SEGMENT_EVALUATIONS // max(1, segments)
     line = (
-        f"{what}: {segments:,} segment{'s' if segments != 1 else ''} × {count_text(draws)} {what} is "
-        f"{evaluation_count(cells)} segment evaluations; the limit is "
-        f"{evaluation_count(MAX_SEGMENT_EVALUATIONS)}; "
-        f"use fewer {what} (at most {most:,} on this trail) or a shorter trail "
-        "(join segments of the same slope and soil)"
+        f"draws: {segments:,} segment{'s' if segments != 1 else ''} × {count_text(draws)} draws "
+        f"is {over_the_limit(cells, MAX_SEGMENT_EVALUATIONS)}; "
+        f"use fewer draws (at most {most:,} on this trail) or a shorter trail "
+        f"{SHORTER_TRAIL}"
     )
-    raise BudgetError(line, cells, source)
+    raise BudgetError(line, cells)
 
 
 def rows_per_evaluation(segments: int, chunk: int = CHUNK) -> int:

@@ -33,10 +33,17 @@ import numpy.typing as npt
 from ..api import SUMMARY_FIELDS
 from ..json_text import provenance
 from ..scenario import ScenarioError
-from ..scenario.errors import count_problem, shown
+from ..scenario.errors import SHORTER_TRAIL, count_problem, count_text, over_the_limit, shown
 from ..units import UnitSystem
 from .distributions import UncertainScenario, quantile
-from .montecarlo import Outcome, Source, as_uncertain, check_budget, evaluate_columns
+from .montecarlo import (
+    MAX_SEGMENT_EVALUATIONS,
+    BudgetError,
+    Outcome,
+    Source,
+    as_uncertain,
+    evaluate_columns,
+)
 
 Method = Literal["sobol", "morris", "oat"]
 METHODS: tuple[str, ...] = ("sobol", "morris", "oat")
@@ -124,6 +131,40 @@ class SensitivityResult:
         import json
 
         return json.dumps(self.to_dict(), indent=indent, allow_nan=False)
+
+
+def check_rows(segments: int, method: str, n: int, inputs: int) -> None:
+    """Raise :class:`BudgetError` before anything is sampled when the rows ``method``
+    evaluates, times ``segments``, exceed :data:`MAX_SEGMENT_EVALUATIONS` (the budget of a
+    Monte Carlo): Sobol' N (D + 2) rows, Morris r (D + 1), one at a time 2 D + 1, for D
+    ``inputs`` (a distribution, or a correlated segment field) and ``n`` samples (N or r).
+    The one line says which count to lower, and to what."""
+    per_sample = {"sobol": inputs + 2, "morris": inputs + 1}.get(method)
+    rows = 2 * inputs + 1 if per_sample is None else n * per_sample
+    cells = segments * rows
+    if cells <= MAX_SEGMENT_EVALUATIONS:
+        return
+    room = MAX_SEGMENT_EVALUATIONS // max(1, segments)  # rows this trail may take
+    if per_sample is None:
+        head = f"inputs: {segments:,} segments × {count_text(rows)} rows (one at a time: 2 × "
+        head += f"{inputs:,} inputs + 1)"
+        most = (room - 1) // 2
+        advice = "vary fewer inputs (fewer distributions, or correlate_segments)"
+        if most:
+            advice = advice.replace("(", f"(at most {most:,} on this trail: ")
+    else:
+        name = "Sobol': N" if method == "sobol" else "Morris: r"
+        extra = 2 if method == "sobol" else 1
+        head = f"samples: {segments:,} segments × {count_text(rows)} rows ({name} = "
+        head += f"{count_text(n)} × ({inputs:,} inputs + {extra}))"
+        most = room // per_sample
+        if method == "sobol" and most:
+            most = 1 << (most.bit_length() - 1)  # a power of 2
+        advice = f"use fewer samples (at most {most:,} on this trail)"
+        if not most:
+            advice = "vary fewer inputs (on this trail even one sample is over the limit)"
+    line = f"{head} is {over_the_limit(cells, MAX_SEGMENT_EVALUATIONS)}; {advice} or a "
+    raise BudgetError(line + f"shorter trail {SHORTER_TRAIL}", cells, "sensitivity")
 
 
 def _quantity(o: Outcome, output: str) -> npt.NDArray[np.float64]:
@@ -301,11 +342,7 @@ def sensitivity(
         raise ScenarioError("sensitivity", problems)
     system: UnitSystem = units or unc.scenario.units
     n = samples or DEFAULT_SAMPLES[method]
-    # the rows the method evaluates (at most: D = every distribution), within the budget of
-    # a Monte Carlo before anything is sampled (BudgetError, one line)
-    D = len(unc.distributions)
-    rows_needed = {"oat": 2 * D + 1, "sobol": n * (D + 2), "morris": n * (D + 1)}[method]
-    check_budget(len(unc.scenario.segment), rows_needed, "rows", "sensitivity")
+    check_rows(len(unc.scenario.segment), method, n, len(unc.groups()))
     note = None
     if method == "oat":
         rows, o, base = _oat(unc, output, system)
