@@ -782,3 +782,20 @@ def test_the_json_pieces_are_the_json_text(name: str) -> None:
     assert with_max_load.max_load is not None
     text = b"".join(bytes(piece) for piece in with_max_load.json_chunks())
     assert text == (with_max_load.to_json() + "\n").encode("ascii")
+
+
+def test_objects_built_with_every_field_share_one_set_of_them() -> None:
+    """``results.built`` gives objects made with every field the class's one set of all
+    fields (a set per object was half its time), and its own set to an object made with
+    fewer: ``model_dump(exclude_unset=True)`` is as with ``model_construct``."""
+    from skidpc.results import RutResult, built
+
+    full = {"index": 1, "passes": 3, "passes_exceed_limit": False, "end_rut_depth": 2.5}
+    a, b = built(RutResult, dict(full)), built(RutResult, {**full, "index": 2})
+    assert a.model_fields_set is b.model_fields_set == set(RutResult.model_fields)
+    assert a.model_dump(exclude_unset=True) == RutResult.model_construct(**full).model_dump(
+        exclude_unset=True
+    )
+    part = built(RutResult, {"index": 1, "passes": 3})
+    assert part.model_fields_set == {"index", "passes"}
+    assert part.model_fields_set is not a.model_fields_set

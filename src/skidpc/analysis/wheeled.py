@@ -42,7 +42,10 @@ __all__ = ["CHECKS", "LOG_MODELS", "MODEL", "WheeledInputs", "WheeledSegments"]
 __all__ += ["inputs_from_scenario", "wheeled_segments"]
 __all__ += ["wheel_pass_loads", "wheeled_rut_per_pass", "wheeled_pass_ruts"]
 wheeled_rut_per_pass = wheel_rut_per_pass  # its home is skidpc.models.rut
-_DIRECTION_FIELDS = tuple(WheeledDirection.model_fields)
+_FIELDS = {
+    cls: tuple(cls.model_fields)
+    for cls in (WheeledDirection, LimitedWheeledDirection, BrakedWheeledDirection)
+}
 
 
 def _extensions(x: ScenarioValues) -> dict[str, Any]:
@@ -255,30 +258,23 @@ class WheeledModel(ArrayModel):
             arrays: tuple[FloatArray, ...], braking: Braking | None, limits: FloatArray | None
         ) -> list[WheeledDirection]:
             speed, slip, front, rear, stress = map(col, arrays, names)
-            rows = zip(speed, slip, front, rear, front_stress, stress, strict=True)
-            base = [dict(zip(_DIRECTION_FIELDS, row, strict=True)) for row in rows]
-            if limits is None:
-                return [built(WheeledDirection, d) for d in base]
-            limit = limit_names(limits, v, count)
-            if braking is None:
-                for d, name in zip(base, limit, strict=True):
-                    d["speed_limit"] = name
-                return [built(LimitedWheeledDirection, d) for d in base]
-            braked = zip(
-                limit,
-                col(braking.deceleration, "braking_deceleration"),
-                col(braking.stopping_speed, "stopping_speed"),
-                col(braking.capacity_speed, "brake_capacity_speed"),
-                col(braking.free_rolling_force, "free_rolling_force"),
-                strict=True,
-            )
-            for d, (name, deceleration, stopping, cap, free) in zip(base, braked, strict=True):
-                d["speed_limit"] = name
-                d["braking_deceleration"] = deceleration
-                d["stopping_speed"] = stopping
-                d["brake_capacity_speed"] = cap if math.isfinite(cap) else None
-                d["free_rolling_force"] = free
-            return [built(BrakedWheeledDirection, d) for d in base]
+            columns: list[list[Any]] = [speed, slip, front, rear, front_stress, stress]
+            cls: type[WheeledDirection] = WheeledDirection
+            if limits is not None:
+                columns.append(limit_names(limits, v, count))
+                cls = LimitedWheeledDirection
+            if limits is not None and braking is not None:
+                capacity = col(braking.capacity_speed, "brake_capacity_speed")
+                columns += [
+                    col(braking.deceleration, "braking_deceleration"),
+                    col(braking.stopping_speed, "stopping_speed"),
+                    [x if math.isfinite(x) else None for x in capacity],
+                    col(braking.free_rolling_force, "free_rolling_force"),
+                ]
+                cls = BrakedWheeledDirection
+            fields = _FIELDS[cls]  # each row's dict made once, its keys in field order
+            rows = zip(*columns, strict=True)
+            return [built(cls, dict(zip(fields, row, strict=True))) for row in rows]
 
         loaded = (r.speed, r.slip, r.front_load, r.rear_load, r.contact_stress_rear)
         unloaded = (
