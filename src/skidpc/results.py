@@ -36,23 +36,18 @@ _new = object.__new__
 _setattr = object.__setattr__
 
 
-#: Each class's set of all its fields, shared by the objects :func:`built` makes with every
-#: field: making a set for each object was half of :func:`built`'s time (a 10,000-segment
-#: run makes 57,000 objects). Shared safely: assigning a field (the only way pydantic
-#: changes the set) adds a name the set already holds.
+#: Each class's set of its fields, shared by the objects made with all of them (a set each
+#: was half of :func:`built`'s time); assigning a field adds a name already in it.
 _ALL_FIELDS: dict[type[Any], set[str]] = {}
 
 
 def built(cls: type[Any], values: dict[str, Any], private: dict[str, Any] | None = None) -> Any:
     """``cls.model_construct(**values)`` for ``values`` that name every field of ``cls``
-    (in field order), with ``private`` its private attributes (all of them, or None for
-    a class without): the same object without model_construct's per-field bookkeeping
-    (a run of 10,000 segments makes 30,000)."""
+    (in field order), with ``private`` its private attributes (all, or None for a class
+    without): the same object without model_construct's per-field bookkeeping."""
     m = _new(cls)
     _setattr(m, "__dict__", values)
-    every = _ALL_FIELDS.get(cls)
-    if every is None:
-        every = _ALL_FIELDS[cls] = set(cls.model_fields)
+    every = _ALL_FIELDS.get(cls) or _ALL_FIELDS.setdefault(cls, set(cls.model_fields))
     _setattr(m, "__pydantic_fields_set__", every if len(values) == len(every) else set(values))
     _setattr(m, "__pydantic_extra__", None)
     _setattr(m, "__pydantic_private__", private)
@@ -63,10 +58,8 @@ def _copied(obj: Any, values: dict[str, Any]) -> Any:
     """``obj.model_copy(update=...)`` that gives the fields ``values`` (all of them)."""
     m = _new(type(obj))
     _setattr(m, "__dict__", values)
-    every = obj.__pydantic_fields_set__  # the class's shared set (:func:`built`), or a superset
-    _setattr(
-        m, "__pydantic_fields_set__", every if values.keys() <= every else every | values.keys()
-    )
+    have = obj.__pydantic_fields_set__  # shared (:func:`built`) when it holds every field
+    _setattr(m, "__pydantic_fields_set__", have if values.keys() <= have else have | values.keys())
     _setattr(m, "__pydantic_extra__", None)
     _setattr(m, "__pydantic_private__", None)
     return m
