@@ -325,3 +325,20 @@ def test_with_plugins_enabled_the_real_loader_is_used(setting: str | None) -> No
     )
     assert done.returncode == 0, done.stderr
     assert done.stdout.strip() == "True"
+
+
+def test_skidpc_load_reads_the_catalogue_only_for_a_preset() -> None:
+    # skidpc.load's default resolver imports the catalogue (its vehicle validator: some
+    # 0.07 s) on the first vehicle.preset, as the command line does
+    code = (
+        "import sys, tomllib, skidpc\n"
+        f"path = {str(EXAMPLES / 'cable_skidder.toml')!r}\n"
+        "skidpc.load(path)\n"
+        "print('skidpc.catalogue' in sys.modules)\n"
+        "data = tomllib.load(open(path, 'rb'))\n"
+        "data['vehicle'] = {'preset': 'cable-skidder-jd-640-class'}\n"
+        "print(skidpc.load(data).vehicle.kind, 'skidpc.catalogue' in sys.modules)\n"
+    )
+    done = python(code)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.split() == ["False", "rubber_tired_skidder", "True"]

@@ -78,9 +78,10 @@ def check_sweep_budget(segments: int, variants: int) -> None:
 
 
 def _default_resolver() -> PresetResolver:
-    from .catalogue import resolver
+    """The built-in catalogue (and ``SKIDPC_CATALOG``'s), read on the first preset."""
+    from ._lazy import lazy_resolver
 
-    return resolver()
+    return lazy_resolver()
 
 
 def load(

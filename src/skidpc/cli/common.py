@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import re
 import sys
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Iterable, Sequence
 from contextvars import ContextVar
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, Any, Literal
@@ -15,6 +15,7 @@ from typing import TYPE_CHECKING, Annotated, Any, Literal
 import typer
 from typer.core import TyperCommand, TyperGroup, TyperOption
 
+from .._lazy import lazy_resolver
 from ..units import UnitSystem
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -236,22 +237,6 @@ def show(render: Any, output: Path | None, width: int = 200) -> None:
 
 def exit_for(trails: Sequence[Trail]) -> typer.Exit:
     return typer.Exit(EXIT_OK if all(t.result.ok for t in trails) else EXIT_MODEL_ERROR)
-
-
-def lazy_resolver(catalog: list[Path] | None) -> Callable[[str], dict[str, Any] | None]:
-    """``skidpc.catalogue.resolver(catalog)``, the catalogue module imported on the first
-    ``vehicle.preset`` (a scenario without one never loads the catalogue)."""
-    resolve: Callable[[str], dict[str, Any] | None] | None = None
-
-    def lookup(name: str) -> dict[str, Any] | None:
-        nonlocal resolve
-        if resolve is None:
-            from ..catalogue import resolver
-
-            resolve = resolver(catalog)
-        return resolve(name)
-
-    return lookup
 
 
 def load_all(files: list[Path], catalog: list[Path] | None = None) -> list[tuple[Path, Scenario]]:
