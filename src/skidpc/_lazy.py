@@ -4,10 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Mapping
 from importlib import import_module
-from typing import TYPE_CHECKING, Any
-
-if TYPE_CHECKING:
-    from pathlib import Path
+from typing import Any
 
 
 def lazy_attributes(
@@ -24,20 +21,3 @@ def lazy_attributes(
         return value
 
     return attribute
-
-
-def lazy_resolver(catalog: list[Path] | None = None) -> Callable[[str], dict[str, Any] | None]:
-    """``skidpc.catalogue.resolver(catalog)``, the catalogue module imported on the first
-    ``vehicle.preset`` (a scenario without one never loads the catalogue, whose vehicle
-    validator takes some 0.07 s to build)."""
-    resolve: Callable[[str], dict[str, Any] | None] | None = None
-
-    def lookup(name: str) -> dict[str, Any] | None:
-        nonlocal resolve
-        if resolve is None:
-            from .catalogue import resolver
-
-            resolve = resolver(catalog)
-        return resolve(name)
-
-    return lookup

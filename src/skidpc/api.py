@@ -79,7 +79,7 @@ def check_sweep_budget(segments: int, variants: int) -> None:
 
 def _default_resolver() -> PresetResolver:
     """The built-in catalogue (and ``SKIDPC_CATALOG``'s), read on the first preset."""
-    from ._lazy import lazy_resolver
+    from .preset_lookup import lazy_resolver
 
     return lazy_resolver()
 

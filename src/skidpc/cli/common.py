@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING, Annotated, Any, Literal
 import typer
 from typer.core import TyperCommand, TyperGroup, TyperOption
 
-from .._lazy import lazy_resolver
+from ..preset_lookup import lazy_resolver
 from ..units import UnitSystem
 
 if TYPE_CHECKING:  # pragma: no cover
