@@ -11,8 +11,8 @@ nudged by under 0.5 %, so that no search or evaluation is shared):
   segment's cone index (2 D + 1 rows of D = segments distributions): 1,580 segments;
 * ``sweep``: 1,000 segments × 1,000 turn weights of the tracked skidder (1 M);
 * ``run_batch``: 300 rows of a 10,000-segment trail (3 M, evaluated 100 rows a sweep);
-* ``max_load``: 10,000 segments of a tracked skidder of 66,633 lb (1,999 turn weights:
-  19.99 M of the 20 M).
+* ``max_load``: 10,000 segments of a tracked skidder of 66,666 lb (2,000 turn weights:
+  the 20 M of the budget).
 
 It prints each job's wall and CPU time and peak memory against the 2 GB aim (issue 24),
 then the one-line refusal of the same job one step larger.
@@ -70,12 +70,23 @@ def _two_distributions(segments: int) -> dict[str, Any]:
     return data
 
 
-def job_sensitivity() -> str:
-    import skidpc
+#: Sobol' rows of the sensitivity job: N (D + 2), N = 512 (the default), D = 2 inputs.
+SOBOL_ROWS = 512 * (2 + 2)
+#: The tracked skidder's weight in the maximum-load job: the most grid points under budget.
+MAXLOAD_WEIGHT = 66_666
+
+
+def sobol_segments() -> int:
+    """The most segments whose :data:`SOBOL_ROWS` rows are within the budget."""
     from skidpc.uncertainty.montecarlo import MAX_SEGMENT_EVALUATIONS
 
-    rows = 512 * (2 + 2)  # Sobol': N (D + 2) rows, N = 512, D = 2
-    segments = MAX_SEGMENT_EVALUATIONS // rows
+    return MAX_SEGMENT_EVALUATIONS // SOBOL_ROWS
+
+
+def job_sensitivity() -> str:
+    import skidpc
+
+    rows, segments = SOBOL_ROWS, sobol_segments()
     skidpc.sensitivity(skidpc.load_uncertain(_two_distributions(segments)), "sobol").to_json()
     return f"sensitivity (sobol): {segments:,} segments × {rows:,} rows, cable skidder"
 
@@ -129,10 +140,11 @@ def job_maxload() -> str:
     from skidpc.analysis.maxload import grid_points
 
     data = trail("tracked_skidder", 10_000)
-    data["vehicle"]["weight"] = 66_633
+    data["vehicle"]["weight"] = MAXLOAD_WEIGHT
     data["max_load"] = {}
     skidpc.max_load(skidpc.load(data))
-    return f"max_load: 10,000 segments × {grid_points(66_633):,} turn weights, tracked skidder"
+    points = grid_points(MAXLOAD_WEIGHT)
+    return f"max_load: 10,000 segments × {points:,} turn weights, tracked skidder"
 
 
 JOBS: dict[str, Callable[[], str]] = {
@@ -163,15 +175,15 @@ def refusals() -> list[str]:
     from skidpc.uncertainty.montecarlo import BudgetError, check_budget
     from skidpc.uncertainty.sensitivity import check_rows
 
-    lines = []
+    lines, oat = [], _oat_segments()
     checks: list[Callable[[], None]] = [
         lambda: check_budget(10_000, 501),
-        lambda: check_rows(2_442, "sobol", 512, 2),
-        lambda: check_rows(_oat_segments() + 1, "oat", 0, _oat_segments() + 1),
+        lambda: check_rows(sobol_segments() + 1, "sobol", 512, 2),
+        lambda: check_rows(oat + 1, "oat", 0, oat + 1),
         lambda: check_sweep_budget(1_000, 1_001),
     ]
     data = trail("tracked_skidder", 10_000)
-    data["vehicle"]["weight"] = 66_700  # 2,002 turn weights
+    data["vehicle"]["weight"] = MAXLOAD_WEIGHT + 1  # 2,001 turn weights
     heavy = skidpc.load(data)
     checks.append(lambda: check_search(heavy))
     for check in checks:

@@ -164,7 +164,7 @@ def test_a_batch_in_chunks_gives_the_same_rows(monkeypatch: pytest.MonkeyPatch) 
     assert not whole["ok"].all() and whole["ok"].any()  # failures and successes both
 
 
-def test_the_budget_benchmark_runs_the_largest_accepted_jobs() -> None:
+def test_the_budget_benchmark_sizes_its_jobs_at_each_budgets_edge() -> None:
     """``benchmarks/bench_budgets.py`` measures jobs at each budget's edge: each accepted,
     and the same job one step larger refused in one line."""
     from skidpc.analysis.maxload import MAX_SEARCH_EVALUATIONS, grid_points
@@ -177,17 +177,20 @@ def test_the_budget_benchmark_runs_the_largest_accepted_jobs() -> None:
     # 1,580 × 3,161 = 4,994,380 ≤ 5 M < 1,581 × 3,163 = 5,000,703
     s = bench._oat_segments()
     assert s == 1_580 and s * (2 * s + 1) <= MAX_SEGMENT_EVALUATIONS
-    # Sobol': 2,441 segments × 2,048 rows = 4,999,168 ≤ 5 M; 2,442 × 2,048 is over
-    assert 2_441 * 2_048 <= MAX_SEGMENT_EVALUATIONS < 2_442 * 2_048
-    # max_load: 66,633 lb → floor(3 × 66,633 / 100) + 1 = 1,999 turn weights
-    assert grid_points(66_633) == 1_999 and MAX_SEARCH_EVALUATIONS >= 10_000 * 1_999
+    # Sobol': 512 × (2 + 2) = 2,048 rows; 5 M // 2,048 = 2,441 segments (4,999,168)
+    assert (bench.SOBOL_ROWS, bench.sobol_segments()) == (2_048, 2_441)
+    # max_load: 66,666 lb → floor(3 × 66,666 / 100) + 1 = floor(1,999.98) + 1 = 2,000 turn
+    # weights × 10,000 segments = 20 M, the limit; 1 lb more: floor(2,000.01) + 1 = 2,001
+    assert grid_points(bench.MAXLOAD_WEIGHT) == 2_000
+    assert 10_000 * grid_points(bench.MAXLOAD_WEIGHT) == MAX_SEARCH_EVALUATIONS
     four = bench.trail("cable_skidder", 4)["segment"]  # segments 1 and 4: one example's
     assert four[3]["slope"] == four[0]["slope"] + 3 / 4 / 2  # nudged by i / segments / 2
     lines = bench.refusals()
     assert len(lines) == 5 and all("the limit is" in line for line in lines), lines
     assert lines[0].startswith("draws: 10,000 segments × 501 draws is 5.01 M")
+    assert lines[1].startswith("samples: 2,442 segments × 2,048 rows")
     assert lines[2].startswith("inputs: 1,581 segments × 3,163 rows")
-    assert lines[4].startswith("max_load: 10,000 segments × 2,002 turn weights")
+    assert lines[4].startswith("max_load: 10,000 segments × 2,001 turn weights")
 
 
 def test_a_count_over_the_limit_never_reads_as_the_limit() -> None:

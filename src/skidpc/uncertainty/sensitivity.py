@@ -149,14 +149,12 @@ def check_rows(segments: int, method: str, n: int, inputs: int) -> None:
         head = f"inputs: {segments:,} segments × {count_text(rows)} rows (one at a time: 2 × "
         head += f"{inputs:,} inputs + 1)"
         most = (room - 1) // 2
-        advice = "vary fewer inputs (fewer distributions, or correlate_segments)"
-        if most:
-            advice = advice.replace("(", f"(at most {most:,} on this trail: ")
+        where = f"at most {most:,} on this trail: " if most else ""
+        advice = f"vary fewer inputs ({where}fewer distributions, or correlate_segments)"
     else:
         name = "Sobol': N" if method == "sobol" else "Morris: r"
-        extra = 2 if method == "sobol" else 1
         head = f"samples: {segments:,} segments × {count_text(rows)} rows ({name} = "
-        head += f"{count_text(n)} × ({inputs:,} inputs + {extra}))"
+        head += f"{count_text(n)} × ({inputs:,} inputs + {per_sample - inputs}))"
         most = room // per_sample
         if method == "sobol" and most:
             most = 1 << (most.bit_length() - 1)  # a power of 2
