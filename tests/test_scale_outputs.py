@@ -145,7 +145,8 @@ def test_finite_json_text_nulls_what_finite_json_nulls() -> None:
 
 def test_array_json_writes_arrays_as_lists_of_the_same_numbers() -> None:
     """The rut curves' writer: NumPy arrays written as the lists of their floats (every
-    digit kept), non-finite numbers null, in json.dumps's indented layout."""
+    digit kept), non-finite numbers null, each array on one line in json.dumps's
+    indented layout (5 million numbers a line each were a third of the file's bytes)."""
     import numpy as np
 
     from skidpc.writers import array_json
@@ -157,8 +158,10 @@ def test_array_json_writes_arrays_as_lists_of_the_same_numbers() -> None:
     assert json.loads(text) == finite_json(plain)
     assert json.loads(text)["segments"][0]["curve"][4] == 1 / 3
     layout = re.compile(r"-?\d[\d.eE+-]*|null")
-    dumped = json.dumps(finite_json(plain), indent=2, ensure_ascii=False)
+    marked = {"units": "us", "segments": [{"index": 1, "curve": "CURVE", "note": "m³"}]}
+    dumped = json.dumps(marked, indent=2, ensure_ascii=False).replace('"CURVE"', "[0,0,0,0,0]")
     assert layout.sub("0", text) == layout.sub("0", dumped)
+    assert '      "curve": [0.00002246240133131107,0.1,null,null,0.3333333333333333],\n' in text
 
 
 @pytest.mark.parametrize("count", [0, 1, 3, 4, 5, 8, 9])
@@ -351,7 +354,8 @@ def test_finite_json_nulls_every_non_finite_number() -> None:
 
 def test_cli_json_of_a_long_trail_is_json_dumps_but_for_number_spelling(tmp_path: Path) -> None:
     """``skidpc run`` and ``skidpc rut`` of 600 segments write what ``json.dumps`` writes
-    (the rut curves in two pieces of 500 segments and 100)."""
+    (the rut curves in two pieces of 500 segments and 100), but that each rut curve is on
+    one line: ``[0.61,0.86,…]``."""
     from typer.testing import CliRunner
 
     from skidpc.cli import app
@@ -365,7 +369,16 @@ def test_cli_json_of_a_long_trail_is_json_dumps_but_for_number_spelling(tmp_path
         assert r.exit_code == 0, r.output
         text = out.read_text()
         assert text.endswith("}\n")
-        _same_json(text[:-1], json.loads(text))
+        if command == "run":
+            _same_json(text[:-1], json.loads(text))
+            continue
+        marked = json.loads(text)  # each curve a marker, then the marker a line of 500
+        for segment in marked["segments"]:
+            segment["rut_depth_after_round_trip"] = "CURVE"
+        one_line = "[" + ",".join(["0"] * 500) + "]"
+        dumped = json.dumps(marked, indent=2).replace('"CURVE"', one_line)
+        number = re.compile(r"-?\d[\d.eE+-]*")
+        assert number.sub("0", text[:-1]) == number.sub("0", dumped)
     data = json.loads((tmp_path / "rut.json").read_text())
     assert len(data["segments"]) == 600
     assert len(data["segments"][599]["rut_depth_after_round_trip"]) == 500
@@ -799,3 +812,40 @@ def test_objects_built_with_every_field_share_one_set_of_them() -> None:
     part = built(RutResult, {"index": 1, "passes": 3})
     assert part.model_fields_set == {"index", "passes"}
     assert part.model_fields_set is not a.model_fields_set
+
+
+def test_run_and_rut_of_10000_segments_end_before_the_collector_runs(tmp_path: Path) -> None:
+    """The console script's young threshold (``skidpc._console.YOUNG_THRESHOLD``) is above
+    what ``skidpc run`` and ``skidpc rut`` of 10,000 segments allocate, tables and JSON
+    written: no collection walks their rows (at 100,000 there were one or two, each
+    walking some 100,000 live objects)."""
+    import gc
+
+    from typer.testing import CliRunner
+
+    from skidpc._console import YOUNG_THRESHOLD
+    from skidpc.cli import app
+
+    sc = _long("forwarder", 10_000)
+    path = tmp_path / "long.json"
+    path.write_text(json.dumps(sc.model_dump(mode="json", exclude_none=True)))
+    started: list[int] = []
+
+    def count(phase: str, info: dict[str, int]) -> None:
+        if phase == "start":
+            started.append(info["generation"])
+
+    before = gc.get_threshold()
+    for command in ("run", "rut"):
+        for suffix in ("txt", "json"):
+            gc.collect()  # the counts start from nothing, as in a fresh process
+            gc.set_threshold(YOUNG_THRESHOLD, *before[1:])
+            gc.callbacks.append(count)
+            try:
+                out = tmp_path / f"{command}.{suffix}"
+                r = CliRunner().invoke(app, [command, str(path), "-o", str(out)])
+            finally:
+                gc.callbacks.remove(count)
+                gc.set_threshold(*before)
+            assert r.exit_code == 0, r.output
+            assert started == [], (command, suffix)

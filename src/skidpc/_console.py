@@ -6,7 +6,9 @@ validator. CPython's cyclic garbage collector examines its youngest objects afte
 700 allocations, so it walks these about a hundred times while a command starts, and
 finds nothing to free (reference counting frees everything else as usual). Here the
 threshold of that youngest generation is raised before anything is imported, which takes
-about a tenth off ``skidpc validate`` (``benchmarks/bench_startup.py``); a collection
+about a tenth off ``skidpc validate`` (``benchmarks/bench_startup.py``), and high enough
+that ``run`` or ``rut`` of 10,000 segments ends before the first collection (100,000 made
+two, each walking some 100,000 live rows and dicts: 30-70 ms of a second); a collection
 still happens after every :data:`YOUNG_THRESHOLD` allocations, so memory stays bounded in
 a long command. ``skidpc serve`` keeps CPython's default: a server's pauses stay short.
 
@@ -21,7 +23,7 @@ import sys
 from collections.abc import Sequence
 
 #: Allocations between two collections of the youngest generation (CPython: 700).
-YOUNG_THRESHOLD = 100_000
+YOUNG_THRESHOLD = 1_000_000
 
 #: Commands that keep CPython's thresholds.
 DEFAULT_GC_COMMANDS = frozenset({"serve"})

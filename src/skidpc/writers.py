@@ -39,19 +39,27 @@ _SCALARS = frozenset((str, int, float, bool, type(None)))
 
 def array_json(data: Any, newline: bool = False) -> bytes:
     """The JSON of ``data`` as UTF-8 bytes, indented by 2, whose long lists may be NumPy
-    float arrays (C order), written by orjson straight from the arrays: ``skidpc rut``
-    writes 5 million numbers for 10,000 segments (0.24 s; 0.9 s made Python floats
-    first, and 0.3 s more went into decoding and encoding 142 MB of text). Non-finite
+    float arrays (C order), written by orjson straight from the arrays, each on one line
+    (``"rut_depth_after_round_trip": [0.61,0.86,…]``): ``skidpc rut`` writes 5 million
+    numbers for 10,000 segments, 92 MB so, 137 MB with a line per number. Non-finite
     numbers are null; numbers are spelt as :func:`skidpc.results.finite_json_text`
     spells them; text is UTF-8, not escaped. ``newline``: with a newline at the end
     (written with the text, not by copying it)."""
     import orjson
 
-    option = orjson.OPT_INDENT_2 | orjson.OPT_SERIALIZE_NUMPY
-    out: bytes = orjson.dumps(
-        data, option=option | orjson.OPT_APPEND_NEWLINE if newline else option
-    )
+    option = orjson.OPT_INDENT_2 | orjson.OPT_APPEND_NEWLINE if newline else orjson.OPT_INDENT_2
+    out: bytes = orjson.dumps(data, default=_one_line, option=option)
     return out
+
+
+def _one_line(value: Any) -> Any:
+    """orjson's ``default``: a NumPy array as its JSON on one line, put in as it is."""
+    import numpy as np
+    import orjson
+
+    if isinstance(value, np.ndarray):
+        return orjson.Fragment(orjson.dumps(value, option=orjson.OPT_SERIALIZE_NUMPY))
+    raise TypeError(f"not JSON: {type(value).__name__}")
 
 
 #: Items of the long list :func:`array_json_pieces` writes per orjson call.

@@ -77,17 +77,19 @@ def _convert_segments(segments: list[Any], convert: Converter) -> list[Any]:
         if type(seg) is not dict:
             out.append(_convert_table("segment", seg, convert))
             continue
-        new = {}
+        new = seg.copy()  # then only the numbers with a unit replaced
         for key, value in seg.items():
             factor = factors.get(key, False)
             if factor is False:
                 kind = FIELD_UNITS.get(("segment", key))
                 factor = factors[key] = None if kind is None else convert(1.0, kind)
+            if factor is None:
+                continue
             t = type(value)
-            if factor is None or t is bool or not isinstance(value, int | float):
-                new[key] = value
-            else:  # float(): a NumPy number becomes a float, as _convert_table makes it
-                new[key] = (value if t is float or t is int else float(value)) * factor
+            if t is float or t is int:
+                new[key] = value * factor
+            elif t is not bool and isinstance(value, int | float):
+                new[key] = float(value) * factor  # a NumPy number, as _convert_table makes it
         out.append(new)
     return out
 
