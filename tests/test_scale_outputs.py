@@ -849,3 +849,15 @@ def test_run_and_rut_of_10000_segments_end_before_the_collector_runs(tmp_path: P
                 gc.set_threshold(*before)
             assert r.exit_code == 0, r.output
             assert started == [], (command, suffix)
+
+
+def test_finite_columns_finds_every_non_finite_number() -> None:
+    """The rows' check as they are built: a blank (None) or a name among the numbers is
+    passed over; an overflowing sum of finite numbers says "look again" (False)."""
+    from skidpc.analysis.machine import finite_columns
+
+    assert finite_columns([[1.0, 2.5], [None, 3.0, "rimpull"], [4, True]])
+    assert finite_columns([])
+    assert not finite_columns([[1.0], [2.0, float("inf")]])
+    assert not finite_columns([[None, float("nan"), "slip"]])
+    assert not finite_columns([[1e308, 1e308]])  # each finite, the sum not: the long way

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import copy
+import math
 from typing import Any
 
 import pytest
@@ -284,17 +285,28 @@ def test_rows_made_in_si_are_the_us_rows_converted(path: Any) -> None:
     assert run(sc, "si").to_json() == us.in_units("si").to_json()
 
 
-def test_rows_that_overflow_in_the_output_units_are_nulled_there() -> None:
+@pytest.mark.parametrize("kind", ["cable_skidder", "tracked_skidder", "forwarder"])
+def test_rows_that_overflow_in_the_output_units_are_nulled_there(kind: str) -> None:
     """The rows are checked in the units they are made in: a factor that overflows every
-    row (no real factor does) leaves nulls and a not_finite warning per segment."""
+    row (no real factor does) leaves nulls and a not_finite warning per segment; so does
+    one that overflows the rut depths alone (the rut table's column, checked apart)."""
     from skidpc.analysis import evaluate_scenario
     from skidpc.analysis.pipeline import result_of
     from skidpc.units import OUTPUT_UNITS
 
-    sc = skidpc.load(EXAMPLES / "cable_skidder.toml")
+    sc = skidpc.load(EXAMPLES / f"{kind}.toml")
     huge = {kind: 1e308 for kind in OUTPUT_UNITS}
     result = result_of(evaluate_scenario(sc), factors=huge)
     assert all(s.loaded.speed is None and s.distance is None for s in result.segments)
     assert all(s.loaded.slip is not None for s in result.segments)  # no unit: unscaled
+    us = result_of(evaluate_scenario(sc))
+    long_only = {**dict.fromkeys(OUTPUT_UNITS, 1.0), "machine_length": 1e308}
+    ruts = result_of(evaluate_scenario(sc), factors=long_only)
+    assert us.rut is not None and ruts.rut is not None
+    # depth × 1e308 overflows past 1.797… in, the largest float being 1.797e308
+    over = {r.index for r in us.rut if r.end_rut_depth * 1e308 == math.inf}
+    assert over and {r.index for r in ruts.rut if r.end_rut_depth is None} == over
+    assert over <= {d.segment for d in ruts.diagnostics if d.code == "not_finite"}
+    assert all(s.loaded.speed is not None for s in ruts.segments)
     notes = [d.segment for d in result.diagnostics if d.code == "not_finite"]
     assert notes[: len(sc.segment)] == list(range(1, len(sc.segment) + 1))

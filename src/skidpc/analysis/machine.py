@@ -7,14 +7,15 @@ the pipeline.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping, Sequence
+import math
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import fields, is_dataclass
-from typing import Any, Protocol
+from typing import Any, NamedTuple, Protocol
 
 import numpy as np
 import numpy.typing as npt
 
-from ..results import Diagnostic, TrackedDirection, WheeledDirection
+from ..results import Diagnostic, TrackedDirection, WheeledDirection, built
 from . import diagnostics as diag
 from .values import ScenarioValues
 
@@ -48,7 +49,7 @@ class MachineModel(Protocol):
 
     def direction_rows(
         self, segments: Any, v: int, count: int, factors: Factors = None
-    ) -> tuple[Sequence[Direction], Sequence[Direction]]:
+    ) -> DirectionRows:
         """:meth:`directions` of the first ``count`` segments of variant ``v``: the loaded
         ones, then the unloaded ones (built column by column; with ``factors``, the output
         factors of a unit system, each quantity in that system)."""
@@ -65,6 +66,31 @@ class MachineModel(Protocol):
     def limits(self, segments: Any) -> dict[str, FloatArray]:
         """Per (variant, segment): ``slip``, ``unloaded_slip`` and, for wheeled machines,
         the axle loads of both directions and ``stopping_short`` (C-3 limits)."""
+
+
+class DirectionRows(NamedTuple):
+    """The rows of :meth:`MachineModel.direction_rows`; ``finite``: every number in them is
+    finite (:func:`finite_columns` of the columns they were built from)."""
+
+    loaded: Sequence[Direction]
+    unloaded: Sequence[Direction]
+    finite: bool
+
+
+def finite_columns(columns: Iterable[Sequence[Any]]) -> bool:
+    """True when every float of ``columns`` (lists of Python numbers, None for a blank, text
+    for a name) is finite, found as rows are built, so that the result's check
+    (:func:`.finite.finite_result`) need not walk 10,000 rows again: the sum of floats is
+    finite only when each of them is. False also when a sum of finite floats overflows
+    (the rows are then looked at one by one)."""
+    for values in columns:
+        try:
+            total = sum(values)
+        except TypeError:  # None or text among the numbers
+            total = sum([x for x in values if type(x) is float])
+        if not math.isfinite(total):
+            return False
+    return True
 
 
 #: The output factors of a unit system by result kind (:func:`skidpc.results.output_factors`),
@@ -92,6 +118,28 @@ def unit_factor(table: type[Any], name: str, factors: Factors) -> float:
     ``factors``; 1 for US units or a field without a unit."""
     kind = table.UNITS.get(name)
     return 1.0 if factors is None or kind is None else factors[kind]
+
+
+def direction_table(
+    plain: type[Any],
+    limited: type[Any],
+    arrays: Sequence[Any],
+    limits: Any,
+    v: int,
+    count: int,
+    factors: Factors,
+) -> tuple[list[Any], bool]:
+    """The rows of result table ``plain`` for the first ``count`` segments of variant
+    ``v``, from ``arrays`` (its fields in order; in the unit system of ``factors``), or of
+    ``limited`` (``plain`` and ``speed_limit``) when there are speed ``limits``; and
+    whether every number in them is finite (:func:`finite_columns`)."""
+    cols: list[list[Any]] = columns(plain, arrays, v, count, factors)
+    names, cls = list(plain.model_fields), plain
+    if limits is not None:
+        cols.append(limit_names(limits, v, count))
+        names, cls = [*names, "speed_limit"], limited
+    rows = [built(cls, dict(zip(names, row, strict=True))) for row in zip(*cols, strict=True)]
+    return rows, finite_columns(cols)
 
 
 def limit_names(codes: Any, v: int, count: int) -> list[str]:

@@ -28,7 +28,7 @@ from ..results import (
 from ..scenario import Scenario
 from . import diagnostics as diag
 from .finite import cost_notes, finite_result, finite_summary
-from .machine import Factors, MachineModel, column, unit_factor
+from .machine import Factors, MachineModel, column, finite_columns, unit_factor
 from .values import ScenarioValues, require_us
 
 FloatArray = npt.NDArray[np.float64]
@@ -186,9 +186,9 @@ def _profile(ev: Evaluation, name: str, v: int, factor: float = 1.0) -> list[Any
 
 def _segment_results(
     ev: Evaluation, v: int, count: int, factors: Factors = None
-) -> list[SegmentResult]:
+) -> tuple[list[SegmentResult], bool]:
     """The first ``count`` segments of variant ``v``, built column by column (in the unit
-    system of ``factors``, US when None)."""
+    system of ``factors``, US when None), and whether every number in them is finite."""
     r = ev.segments
 
     def scale(name: str) -> float:
@@ -198,19 +198,23 @@ def _segment_results(
     cone = _profile(ev, "cone_index", v, scale("cone_index"))
     normal = column(r.log_normal_force, v, count, scale("log_normal_force"))
     winch = column(r.winch_tension, v, count, scale("winch_tension"))
-    loaded, unloaded = ev.model.direction_rows(r, v, count, factors)
+    directions = ev.model.direction_rows(r, v, count, factors)
+    forces: list[list[Any]] = [
+        [None if x != x else x for x in normal],
+        column(r.log_tangential_force, v, count, scale("log_tangential_force")),
+        [None if x != x else x for x in winch],
+    ]
+    finite = directions.finite and finite_columns([distance, slope, cone, *forces])
     rows = zip(
         distance,
         slope,
         cone,
-        [None if x != x else x for x in normal],
-        column(r.log_tangential_force, v, count, scale("log_tangential_force")),
-        [None if x != x else x for x in winch],
-        loaded,
-        unloaded,
+        *forces,
+        directions.loaded,
+        directions.unloaded,
         strict=False,  # the profile has every segment, the results the first ``count``
     )
-    return [
+    made = [
         built(
             SegmentResult,
             {
@@ -227,6 +231,7 @@ def _segment_results(
         )
         for j, (d, sl, c, n, t, w, lo, un) in enumerate(rows, start=1)
     ]
+    return made, finite
 
 
 def _summary(ev: Evaluation, v: int) -> Summary:
@@ -275,11 +280,15 @@ def result_of(
     are made in that system, the rest left in US units, for
     :meth:`RunResult._with_rows_in` (:func:`skidpc.run`)."""
     with np.errstate(all="ignore"):
-        return finite_result(_result_of(ev, v, segments, factors))
+        result, rows_finite = _result_of(ev, v, segments, factors)
+        return finite_result(result, rows_checked=rows_finite)
 
 
-def _result_of(ev: Evaluation, v: int, segments: bool = True, factors: Factors = None) -> RunResult:
-    """Variant ``v`` of an evaluation as the typed result (US units).
+def _result_of(
+    ev: Evaluation, v: int, segments: bool = True, factors: Factors = None
+) -> tuple[RunResult, bool]:
+    """Variant ``v`` of an evaluation as the typed result (US units), and whether every
+    number of its segments' and rut table's rows is finite (found as they are built).
 
     A mobility error stops everything: no summary, no rut. Otherwise the production
     summary, then the rut analysis when every segment gives ``max_rut_depth``: refused as a
@@ -292,11 +301,12 @@ def _result_of(ev: Evaluation, v: int, segments: bool = True, factors: Factors =
     common: dict[str, Any] = {"units": "us", "vehicle_kind": sc.kind, "title": sc.title}
     if first >= 0:
         error = ev.model.error(ev.segments, ev.values, v, first)
-        done = _segment_results(ev, v, first, factors) if segments else []
-        return RunResult(
+        done, finite = _segment_results(ev, v, first, factors) if segments else ([], True)
+        failed = RunResult(
             **common, segments=done, ok=False, summary=None, rut=None, diagnostics=[error]
         )
-    common["segments"] = _segment_results(ev, v, S, factors) if segments else []
+        return failed, finite
+    common["segments"], finite = _segment_results(ev, v, S, factors) if segments else ([], True)
     summary = _summary(ev, v)
     notes = ev.model.warnings(ev.values, ev.segments, v)  # the extensions' warnings
     op = sc.operation
@@ -305,7 +315,7 @@ def _result_of(ev: Evaluation, v: int, segments: bool = True, factors: Factors =
     if op.terminal_time is None:
         notes.append(diag.terminal_time_default(sc.kind))
     if ev.rut is None:
-        return RunResult(**common, ok=True, summary=summary, rut=None, diagnostics=notes)
+        return RunResult(**common, ok=True, summary=summary, rut=None, diagnostics=notes), finite
     blocked = int(ev.rut_blocked[v])
     if blocked >= 0:
         stop = diag.rut_clearance_error(
@@ -314,7 +324,10 @@ def _result_of(ev: Evaluation, v: int, segments: bool = True, factors: Factors =
             float(ev.clearance[v]),
             ev.model.tracked,
         )
-        return RunResult(**common, ok=False, summary=summary, rut=None, diagnostics=[stop, *notes])
+        stopped = RunResult(
+            **common, ok=False, summary=summary, rut=None, diagnostics=[stop, *notes]
+        )
+        return stopped, finite
     if sc.rut_model == "wronski_humphreys":
         ranges = diag.rut_range_warnings(_profile(ev, "cone_index", v), _profile(ev, "slash", v))
     else:
@@ -325,14 +338,13 @@ def _result_of(ev: Evaluation, v: int, segments: bool = True, factors: Factors =
     depth_factor = unit_factor(RutResult, "end_rut_depth", factors)
     passes = [int(n) for n in np.asarray(ev.rut.passes[v, :S]).tolist()]
     exceeds = [bool(x) for x in np.asarray(ev.rut.exceeds_limit[v, :S]).tolist()]
+    depths = column(ev.rut.end_depth, v, S, depth_factor)
     table = [
         built(
             RutResult,
             {"index": j, "passes": n, "passes_exceed_limit": x, "end_rut_depth": depth},
         )
-        for j, (n, x, depth) in enumerate(
-            zip(passes, exceeds, column(ev.rut.end_depth, v, S, depth_factor), strict=True),
-            start=1,
-        )
+        for j, (n, x, depth) in enumerate(zip(passes, exceeds, depths, strict=True), start=1)
     ]
-    return RunResult(**common, ok=True, summary=summary, rut=table, diagnostics=warnings)
+    result = RunResult(**common, ok=True, summary=summary, rut=table, diagnostics=warnings)
+    return result, finite and finite_columns([depths])

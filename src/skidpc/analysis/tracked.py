@@ -10,6 +10,7 @@ in the seed's US units (values are converted only to quote them in SI messages).
 from __future__ import annotations
 
 from dataclasses import dataclass, fields, replace
+from operator import attrgetter
 from typing import Any
 
 import numpy as np
@@ -20,14 +21,14 @@ from ..models._arrays import flat_broadcast, select
 from ..models.logforces import LOG_MODELS
 from ..models.rut import track_rut_per_pass
 from ..models.speed_limits import SPEED_LIMITS
-from ..results import Diagnostic, LimitedTrackedDirection, TrackedDirection, built
+from ..results import Diagnostic, LimitedTrackedDirection, TrackedDirection
 from ..scenario import Scenario
 from .diagnostics import Direction
-from .machine import ArrayModel, Factors, alike_rows, columns, first_row, limit_names
+from .machine import ArrayModel, DirectionRows, Factors, alike_rows, direction_table, first_row
 from .tracked_checks import CHECKS, LIFTS_OFF, SUGGESTIONS
 from .values import LoadAndProfile, ScenarioValues, require_us
 
-_DIRECTION_FIELDS = tuple(TrackedDirection.model_fields)
+_ROW_ARRAYS = attrgetter(*TrackedDirection.model_fields)  # a direction's arrays, rows' order
 FloatArray = npt.NDArray[np.float64]
 IntArray = npt.NDArray[np.intp]
 BoolArray = npt.NDArray[np.bool_]
@@ -569,20 +570,17 @@ class TrackedModel(ArrayModel):
 
     def direction_rows(
         self, r: TrackedSegments, v: int, count: int, factors: Factors = None
-    ) -> tuple[list[TrackedDirection], list[TrackedDirection]]:
+    ) -> DirectionRows:
         """:meth:`directions` of the first ``count`` segments, column by column, in ``factors``."""
 
-        def side(d: TrackedDirectionArrays, limits: FloatArray | None) -> list[TrackedDirection]:
-            arrays = (d.speed, d.slip, d.resultant_location, d.contact_length, d.max_pressure)
-            rows = zip(*columns(TrackedDirection, arrays, v, count, factors), strict=True)
-            base = [dict(zip(_DIRECTION_FIELDS, row, strict=True)) for row in rows]
-            if limits is None:
-                return [built(TrackedDirection, f) for f in base]
-            for f, name in zip(base, limit_names(limits, v, count), strict=True):
-                f["speed_limit"] = name
-            return [built(LimitedTrackedDirection, f) for f in base]
+        def table(d: TrackedDirectionArrays, limits: FloatArray | None) -> tuple[list[Any], bool]:
+            arrays = _ROW_ARRAYS(d)
+            return direction_table(
+                TrackedDirection, LimitedTrackedDirection, arrays, limits, v, count, factors
+            )
 
-        return side(r.loaded, r.loaded_limit), side(r.unloaded, r.unloaded_limit)
+        loaded, unloaded = table(r.loaded, r.loaded_limit), table(r.unloaded, r.unloaded_limit)
+        return DirectionRows(loaded[0], unloaded[0], loaded[1] and unloaded[1])
 
     def limits(self, r: TrackedSegments) -> dict[str, FloatArray]:
         """Slips of both directions, for the maximum-load search (C-3)."""

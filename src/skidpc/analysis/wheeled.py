@@ -30,7 +30,15 @@ from ..results import (
 from ..scenario import Scenario
 from . import wheeled_warnings as notes
 from .braking import BRAKED_CODES, Braking
-from .machine import ArrayModel, Factors, column, limit_names, unit_factor
+from .machine import (
+    ArrayModel,
+    DirectionRows,
+    Factors,
+    column,
+    finite_columns,
+    limit_names,
+    unit_factor,
+)
 from .values import ScenarioValues, require_us
 from .wheeled_checks import CHECKS
 from .wheeled_core import WheeledInputs, WheeledSegments, wheeled_segments
@@ -244,7 +252,7 @@ class WheeledModel(ArrayModel):
 
     def direction_rows(
         self, r: WheeledSegments, v: int, count: int, factors: Factors = None
-    ) -> tuple[list[WheeledDirection], list[WheeledDirection]]:
+    ) -> DirectionRows:
         """:meth:`directions` of the first ``count`` segments, column by column (in the
         unit system of ``factors``, US when None)."""
 
@@ -256,7 +264,7 @@ class WheeledModel(ArrayModel):
 
         def side(
             arrays: tuple[FloatArray, ...], braking: Braking | None, limits: FloatArray | None
-        ) -> list[WheeledDirection]:
+        ) -> tuple[list[WheeledDirection], bool]:
             speed, slip, front, rear, stress = map(col, arrays, names)
             columns: list[list[Any]] = [speed, slip, front, rear, front_stress, stress]
             cls: type[WheeledDirection] = WheeledDirection
@@ -274,7 +282,8 @@ class WheeledModel(ArrayModel):
                 cls = BrakedWheeledDirection
             fields = _FIELDS[cls]  # each row's dict made once, its keys in field order
             rows = zip(*columns, strict=True)
-            return [built(cls, dict(zip(fields, row, strict=True))) for row in rows]
+            made = [built(cls, dict(zip(fields, row, strict=True))) for row in rows]
+            return made, finite_columns(columns)
 
         loaded = (r.speed, r.slip, r.front_load, r.rear_load, r.contact_stress_rear)
         unloaded = (
@@ -284,10 +293,11 @@ class WheeledModel(ArrayModel):
             r.unloaded_rear_load,
             r.unloaded_contact_stress_rear,
         )
-        return (
+        (loaded_rows, loaded_finite), (unloaded_rows, unloaded_finite) = (
             side(loaded, r.loaded_braking, r.loaded_limit),
             side(unloaded, r.unloaded_braking, r.unloaded_limit),
         )
+        return DirectionRows(loaded_rows, unloaded_rows, loaded_finite and unloaded_finite)
 
     def warnings(self, values: ScenarioValues, r: WheeledSegments, v: int) -> list[Diagnostic]:
         """The tire table's, the traction model's range (C-1) and the braking (C-2)."""
