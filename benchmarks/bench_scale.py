@@ -15,7 +15,8 @@ maxload`` of the same trails. It prints the wall time from load to written outpu
 ``--repeat N``: each row the median of N fresh processes (the machine's noise moves a
 single figure by a tenth or more). With 10,000 segments, a last line gives the time of a
 reference workload (Python's ``tomllib`` reading the cable skidder's file) before and
-after the rows, so that runs on a busy and a quiet day can be told apart.
+after the rows, so that runs on a busy and a quiet day can be told apart, and the time a
+fresh process takes to touch 100 MiB of new memory (:data:`FRESH_MEMORY`).
 
 Targets (issue 24): under 1 s for load + run/rut with their outputs; maxload under 10 s
 and 2 GB.
@@ -167,24 +168,40 @@ def _median(runs: list[dict[str, Any]]) -> dict[str, Any]:
 #: skidder file, in a fresh process (pure-Python work, as most of a command is).
 REFERENCE = "import sys, time, tomllib; t = time.perf_counter(); tomllib.loads(open(sys.argv[1]).read()); print(time.perf_counter() - t)"
 
+#: The fresh-memory reference: a fresh process writing one byte to each 4 KiB page of
+#: 100 MiB it has just mapped. On this virtual machine memory that the host took back
+#: while it was idle costs about 1 ms a MiB to touch again, and ten times less when it
+#: was touched just before; a command's process touches 0.1-0.2 GiB.
+FRESH_MEMORY = (
+    "import mmap, time; n = 100 * 2**20; t = time.perf_counter(); m = mmap.mmap(-1, n)\n"
+    "for i in range(0, n, 4096): m[i] = 1\n"
+    "print(time.perf_counter() - t)"
+)
 
-def reference_seconds(path: Path, runs: int = 5) -> float:
-    """The median time of :data:`REFERENCE` on ``path``: how fast the machine is during
-    this run of the benchmark (a busy spell slows it and every row alike)."""
+
+def reference_seconds(
+    path: Path, runs: int = 5, code: str = REFERENCE, pause: float = 0.0
+) -> float:
+    """The median time of ``code`` (:data:`REFERENCE` on ``path``) in ``runs`` fresh
+    processes, each after ``pause`` seconds idle: how fast the machine is during this run
+    of the benchmark (a busy spell slows it and every row alike)."""
     import statistics
 
-    times = [
-        float(
-            subprocess.run(
-                [sys.executable, "-c", REFERENCE, str(path)],
-                capture_output=True,
-                text=True,
-                check=True,
-            ).stdout
+    times = []
+    for _ in range(runs):
+        time.sleep(pause)
+        done = subprocess.run(
+            [sys.executable, "-c", code, str(path)], capture_output=True, text=True, check=True
         )
-        for _ in range(runs)
-    ]
+        times.append(float(done.stdout))
     return statistics.median(times)
+
+
+def _references(path: Path) -> tuple[float, float]:
+    """:data:`REFERENCE`, and :data:`FRESH_MEMORY` each after 3 s idle (as a row's
+    process may start after a while: memory freed by the process before is then back
+    with the host)."""
+    return reference_seconds(path), reference_seconds(path, code=FRESH_MEMORY, pause=3.0)
 
 
 def main() -> None:
@@ -216,7 +233,7 @@ def main() -> None:
         head = f"{'file':<18} {'command':<7} {'format':<6} {'units':<5} {'s':>7} {'again':>7}"
         print(f"{head} {'MB':>7} exit")
         reference = files["cable_skidder"] if opts.segments == 10_000 else None
-        before = None if reference is None else reference_seconds(reference)
+        before = None if reference is None else _references(reference)
         jobs = (
             []
             if opts.maxload_only
@@ -242,10 +259,12 @@ def main() -> None:
                 flush=True,
             )
         if reference is not None and before is not None:
-            after = reference_seconds(reference)
+            after = _references(reference)
             print(
                 f"reference (tomllib reading the cable skidder's file, median of 5): "
-                f"{before:.3f} s before the rows, {after:.3f} s after"
+                f"{before[0]:.3f} s before the rows, {after[0]:.3f} s after; fresh memory "
+                f"(100 MiB touched in a new process, median of 5): {before[1]:.3f} s before, "
+                f"{after[1]:.3f} s after"
             )
 
 

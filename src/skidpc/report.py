@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from itertools import repeat
-from operator import attrgetter
+from operator import itemgetter
 from typing import TYPE_CHECKING, Any
 
 from rich.console import Console, Group
@@ -106,8 +106,11 @@ def at_slip_floor(slip: float | None) -> bool:
 def slip_floor_note(result: RunResult) -> str | None:
     """The note shown under a grid whose slip is at the model's floor on some segment."""
     where = []
+    rows = [vars(s) for s in result.segments]
     for direction in ("loaded", "unloaded"):
-        segs = [s.index for s in result.segments if at_slip_floor(getattr(s, direction).slip)]
+        slips = [vars(r[direction])["slip"] for r in rows]
+        at_floor = [x is not None and abs(x - SLIP_FLOOR) < 1e-7 for x in slips]  # at_slip_floor
+        segs = [r["index"] for r, floor in zip(rows, at_floor, strict=True) if floor]
         if segs:
             where.append(f"{direction} on segment{'s' if len(segs) > 1 else ''} {_list(segs)}")
     if not where:
@@ -159,9 +162,11 @@ def grid_rows(result: RunResult) -> list[tuple[str, str, list[float | None], int
     tracked = bool(segs) and isinstance(segs[0].loaded, TrackedDirection)
     table = TRACKED_DIRECTION_ROWS if tracked else WHEELED_DIRECTION_ROWS
     force = FORCE_DECIMALS[u]
+    rows_of = [vars(s) for s in segs]  # the fields' values, read as dicts (quicker)
     for direction in ("loaded", "unloaded"):
+        sides = [vars(r[direction]) for r in rows_of]
         for attr, name, kind, dec in table:
-            values = list(map(attrgetter(f"{direction}.{attr}"), segs))
+            values = list(map(itemgetter(attr), sides))
             if attr == "slip":
                 values = [None if v is None else 100 * v for v in values]
             rows.append(
