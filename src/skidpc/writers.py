@@ -41,7 +41,7 @@ def array_json(data: Any, newline: bool = False) -> bytes:
     """The JSON of ``data`` as UTF-8 bytes, indented by 2, whose long lists may be NumPy
     float arrays (C order), written by orjson straight from the arrays, each on one line
     (``"rut_depth_after_round_trip": [0.61,0.86,…]``): ``skidpc rut`` writes 5 million
-    numbers for 10,000 segments, 92 MB so, 137 MB with a line per number. Non-finite
+    numbers for 10,000 segments: 92 MB so, 137 MB with a line a number. Non-finite
     numbers are null; numbers are spelt as :func:`skidpc.results.finite_json_text`
     spells them; text is UTF-8, not escaped. ``newline``: with a newline at the end
     (written with the text, not by copying it)."""
@@ -71,7 +71,7 @@ def array_json_pieces(
 ) -> Iterator[bytes | memoryview]:
     """:func:`array_json` of ``data``, whose top-level ``key`` holds a long list, made and
     yielded ``chunk`` items at a time: the same bytes, joined, without the whole text in
-    memory at once (142 MB for the rut curves of 10,000 segments, every page of it
+    memory at once (92 MB for the rut curves of 10,000 segments, every page of it
     touched afresh). Each chunk is ``data`` with a slice of the list (the keys after
     ``key`` in the last chunk only); its items are its text between the line that opens
     the list (``\\n  "key": [\\n``: no string holds a raw newline, so the line is found
