@@ -285,8 +285,8 @@ def test_rows_made_in_si_are_the_us_rows_converted(path: Any) -> None:
     assert run(sc, "si").to_json() == us.in_units("si").to_json()
 
 
-@pytest.mark.parametrize("kind", ["cable_skidder", "tracked_skidder", "forwarder"])
-def test_rows_that_overflow_in_the_output_units_are_nulled_there(kind: str) -> None:
+@pytest.mark.parametrize("example", ["cable_skidder", "tracked_skidder", "forwarder"])
+def test_rows_that_overflow_in_the_output_units_are_nulled_there(example: str) -> None:
     """The rows are checked in the units they are made in: a factor that overflows every
     row (no real factor does) leaves nulls and a not_finite warning per segment; so does
     one that overflows the rut depths alone (the rut table's column, checked apart)."""
@@ -294,11 +294,13 @@ def test_rows_that_overflow_in_the_output_units_are_nulled_there(kind: str) -> N
     from skidpc.analysis.pipeline import result_of
     from skidpc.units import OUTPUT_UNITS
 
-    sc = skidpc.load(EXAMPLES / f"{kind}.toml")
-    huge = {kind: 1e308 for kind in OUTPUT_UNITS}
+    sc = skidpc.load(EXAMPLES / f"{example}.toml")
+    huge = dict.fromkeys(OUTPUT_UNITS, 1e308)
     result = result_of(evaluate_scenario(sc), factors=huge)
     assert all(s.loaded.speed is None and s.distance is None for s in result.segments)
     assert all(s.loaded.slip is not None for s in result.segments)  # no unit: unscaled
+    notes = [d.segment for d in result.diagnostics if d.code == "not_finite"]
+    assert notes[: len(sc.segment)] == list(range(1, len(sc.segment) + 1))
     us = result_of(evaluate_scenario(sc))
     long_only = {**dict.fromkeys(OUTPUT_UNITS, 1.0), "machine_length": 1e308}
     ruts = result_of(evaluate_scenario(sc), factors=long_only)
@@ -308,5 +310,3 @@ def test_rows_that_overflow_in_the_output_units_are_nulled_there(kind: str) -> N
     assert over and {r.index for r in ruts.rut if r.end_rut_depth is None} == over
     assert over <= {d.segment for d in ruts.diagnostics if d.code == "not_finite"}
     assert all(s.loaded.speed is not None for s in ruts.segments)
-    notes = [d.segment for d in result.diagnostics if d.code == "not_finite"]
-    assert notes[: len(sc.segment)] == list(range(1, len(sc.segment) + 1))

@@ -108,8 +108,7 @@ def slip_floor_note(result: RunResult) -> str | None:
     where = []
     rows = [vars(s) for s in result.segments]
     for direction in ("loaded", "unloaded"):
-        slips = [vars(r[direction])["slip"] for r in rows]
-        at_floor = [x is not None and abs(x - SLIP_FLOOR) < 1e-7 for x in slips]  # at_slip_floor
+        at_floor = map(at_slip_floor, [vars(r[direction])["slip"] for r in rows])
         segs = [r["index"] for r, floor in zip(rows, at_floor, strict=True) if floor]
         if segs:
             where.append(f"{direction} on segment{'s' if len(segs) > 1 else ''} {_list(segs)}")

@@ -76,6 +76,13 @@ class DirectionRows(NamedTuple):
     unloaded: Sequence[Direction]
     finite: bool
 
+    @classmethod
+    def of(
+        cls, loaded: tuple[Sequence[Direction], bool], unloaded: tuple[Sequence[Direction], bool]
+    ) -> DirectionRows:
+        """The rows of two directions, each given as (rows, finite)."""
+        return cls(loaded[0], unloaded[0], loaded[1] and unloaded[1])
+
 
 def finite_columns(columns: Iterable[Sequence[Any]]) -> bool:
     """True when every float of ``columns`` (lists of Python numbers, None for a blank, text

@@ -579,8 +579,9 @@ class TrackedModel(ArrayModel):
                 TrackedDirection, LimitedTrackedDirection, arrays, limits, v, count, factors
             )
 
-        loaded, unloaded = table(r.loaded, r.loaded_limit), table(r.unloaded, r.unloaded_limit)
-        return DirectionRows(loaded[0], unloaded[0], loaded[1] and unloaded[1])
+        return DirectionRows.of(
+            table(r.loaded, r.loaded_limit), table(r.unloaded, r.unloaded_limit)
+        )
 
     def limits(self, r: TrackedSegments) -> dict[str, FloatArray]:
         """Slips of both directions, for the maximum-load search (C-3)."""

@@ -293,11 +293,10 @@ class WheeledModel(ArrayModel):
             r.unloaded_rear_load,
             r.unloaded_contact_stress_rear,
         )
-        (loaded_rows, loaded_finite), (unloaded_rows, unloaded_finite) = (
+        return DirectionRows.of(
             side(loaded, r.loaded_braking, r.loaded_limit),
             side(unloaded, r.unloaded_braking, r.unloaded_limit),
         )
-        return DirectionRows(loaded_rows, unloaded_rows, loaded_finite and unloaded_finite)
 
     def warnings(self, values: ScenarioValues, r: WheeledSegments, v: int) -> list[Diagnostic]:
         """The tire table's, the traction model's range (C-1) and the braking (C-2)."""
